@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.22)
+project(Granula VERSION 0.1 LANGUAGES CXX)
+
+# Release by default: DEM is useless at -O0.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GRANULA_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+option(GRANULA_WERROR "Treat warnings as errors" OFF)
+option(GRANULA_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(GRANULA_TESTS "Build the test suite" ON)
+
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ZLIB REQUIRED)
+find_package(fmt REQUIRED)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel IOXML
+             FiltersCore FiltersGeometry)
+
+# Warnings for our own targets only; third-party headers come in as SYSTEM includes.
+add_library(granula_flags INTERFACE)
+target_compile_options(granula_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                               -Wno-sign-conversion)
+if(GRANULA_WERROR)
+  target_compile_options(granula_flags INTERFACE -Werror)
+endif()
+if(GRANULA_NATIVE)
+  target_compile_options(granula_flags INTERFACE -march=native)
+endif()
+if(GRANULA_SANITIZE)
+  target_compile_options(granula_flags INTERFACE -fsanitize=address,undefined
+                                                 -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(granula_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+# The engine and interpreter.
+file(GLOB_RECURSE GRANULA_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM GRANULA_CORE_SOURCES ${PROJECT_SOURCE_DIR}/src/main.cpp)
+add_library(granula_core STATIC ${GRANULA_CORE_SOURCES})
+target_include_directories(granula_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
+target_link_libraries(granula_core PUBLIC granula_flags fmt::fmt Eigen3::Eigen ZLIB::ZLIB)
+target_compile_definitions(granula_core PUBLIC GRANULA_VERSION="${PROJECT_VERSION}")
+
+# Styles register themselves from their own files. They are an OBJECT library so that the linker
+# never drops a registration: every object goes into every executable that uses them.
+file(GLOB_RECURSE GRANULA_STYLE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/styles/*.cpp)
+add_library(granula_styles OBJECT ${GRANULA_STYLE_SOURCES})
+target_link_libraries(granula_styles PUBLIC granula_core ${VTK_LIBRARIES})
+set_target_properties(granula_styles PROPERTIES NO_SYSTEM_FROM_IMPORTED OFF)
+# The list of style files, so a test can check that each one registered a name.
+string(REPLACE ";" "\n" GRANULA_STYLE_LIST "${GRANULA_STYLE_SOURCES}")
+file(WRITE ${PROJECT_BINARY_DIR}/style_files.txt "${GRANULA_STYLE_LIST}\n")
+
+add_executable(granula src/main.cpp $<TARGET_OBJECTS:granula_styles>)
+target_link_libraries(granula PRIVATE granula_core ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS granula_styles granula MODULES ${VTK_LIBRARIES})
+
+if(GRANULA_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,201 @@
+#pragma once
+// Base classes of the four style families and their registries. A style's .cpp registers itself:
+//   GRANULA_PAIR("clump", ClumpPair)
+//   GRANULA_FIX("servo/wall", ServoWallFix)
+//   GRANULA_COMPUTE("compacity", CompacityCompute)
+//   GRANULA_DUMP("vtk", VtkDump)
+// and the run loop calls only the few hooks each one declares.
+#include "core/Parse.h"
+#include "core/Registry.h"
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace granula {
+
+class Simulation;
+class BinaryWriter;
+class BinaryReader;
+
+// ---------------------------------------------------------------------------------------------
+/// A pair style finds the contact points between grains (and between grains and walls) and adds
+/// the contact forces. Dispatch is once per step, never per contact.
+class Pair {
+public:
+    explicit Pair(Simulation& sim) : sim_(sim) {}
+    virtual ~Pair() = default;
+    /// pair_coeff * * keyword value ...
+    virtual void coeff(const Args& args) = 0;
+    /// Before each run: check that the coefficients are complete, size the buffers.
+    virtual void init() {}
+    /// Adds contact forces and torques to grains and walls; records points when asked.
+    virtual void compute() = 0;
+    /// Normal stiffness (for the critical time step and the servo gains).
+    virtual double normal_stiffness() const = 0;
+    /// Drops every tangential spring (e.g. after the deck changed the grains by hand).
+    virtual void reset_history() {}
+    /// Largest overlap seen in the last compute, relative to the smallest grain size (failure check).
+    virtual double max_relative_overlap() const { return 0.0; }
+    virtual void write_state(BinaryWriter&) const {}
+    virtual void read_state(BinaryReader&) {}
+
+protected:
+    Simulation& sim_;
+};
+
+// ---------------------------------------------------------------------------------------------
+/// The points in a step where a fix may act (LAMMPS's fix mask, trimmed to what 2D DEM needs).
+enum FixHook : unsigned {
+    initial_integrate = 1u << 0, ///< first half of the time step: move grains
+    post_integrate = 1u << 1,    ///< after the grains moved, before neighbours/forces
+    pre_force = 1u << 2,         ///< forces zeroed, before the pair style
+    post_force = 1u << 3,        ///< after all contact forces: add fields, damping
+    final_integrate = 1u << 4,   ///< second half of the time step: update velocities
+    end_of_step = 1u << 5,       ///< after the step is complete, every `nevery` steps
+};
+
+class Fix {
+public:
+    Fix(Simulation& sim, std::string id, std::string group) :
+        sim_(sim), id_(std::move(id)), group_(std::move(group)) {}
+    virtual ~Fix() = default;
+
+    virtual unsigned hooks() const = 0;
+    /// Before each run (after the deck's changes): resolve variables, compute ids, sizes.
+    virtual void init() {}
+    /// At the start of a run, after the first forces were computed.
+    virtual void setup() {}
+    virtual void initial_integrate() {}
+    virtual void post_integrate() {}
+    virtual void pre_force() {}
+    virtual void post_force() {}
+    virtual void final_integrate() {}
+    virtual void end_of_step() {}
+    /// fix_modify ID keyword value ...
+    virtual void modify(const Args& args);
+
+    /// This fix integrates the grains' equations of motion (at most one per grain).
+    virtual bool integrates() const { return false; }
+    /// Output for thermo, variables and fix ave/time: f_ID and f_ID[i] (1-based).
+    virtual std::optional<double> scalar() { return std::nullopt; }
+    virtual std::size_t vector_size() const { return 0; }
+    virtual double vector(std::size_t /*i*/) { return 0.0; }
+    /// Asks the run loop to end the current run after this step (fix halt, expand when done).
+    bool halt_requested() const { return halt_; }
+    void clear_halt() { halt_ = false; }
+
+    virtual void write_state(BinaryWriter&) const {}
+    virtual void read_state(BinaryReader&) {}
+
+    const std::string& id() const { return id_; }
+    const std::string& group() const { return group_; }
+    int nevery = 1; ///< end_of_step runs on steps divisible by nevery
+
+protected:
+    void request_halt() { halt_ = true; }
+    Simulation& sim_;
+    std::string id_, group_;
+
+private:
+    bool halt_ = false;
+};
+
+// ---------------------------------------------------------------------------------------------
+/// A compute turns the state into numbers: a scalar (c_ID), a vector (c_ID[i], 1-based), or
+/// per-grain / per-contact data read by dumps. Results are cached for the step they were made in.
+class Compute {
+public:
+    Compute(Simulation& sim, std::string id, std::string group) :
+        sim_(sim), id_(std::move(id)), group_(std::move(group)) {}
+    virtual ~Compute() = default;
+
+    virtual void init() {}
+    /// This compute reads the contact table (so the pair style must record it).
+    virtual bool needs_contacts() const { return false; }
+    virtual bool has_scalar() const { return false; }
+    virtual std::size_t vector_size() const { return 0; }
+    /// Cached per step: calls compute_scalar()/compute_vector() once per step.
+    double scalar();
+    double vector(std::size_t i); ///< 1-based, as in c_ID[i]
+    const std::vector<double>& vector_values();
+    virtual void modify(const Args& args);
+
+    virtual void write_state(BinaryWriter&) const {}
+    virtual void read_state(BinaryReader&) {}
+
+    const std::string& id() const { return id_; }
+    const std::string& group() const { return group_; }
+
+protected:
+    virtual double compute_scalar() { return 0.0; }
+    virtual void compute_vector(std::vector<double>& /*out*/) {}
+    Simulation& sim_;
+    std::string id_, group_;
+
+private:
+    long long scalar_step_ = -1, vector_step_ = -1;
+    double scalar_ = 0.0;
+    std::vector<double> vector_;
+};
+
+// ---------------------------------------------------------------------------------------------
+class Dump {
+public:
+    Dump(Simulation& sim, std::string id, std::string group) :
+        sim_(sim), id_(std::move(id)), group_(std::move(group)) {}
+    virtual ~Dump() = default;
+    virtual void init() {}
+    virtual bool needs_contacts() const { return false; }
+    /// Writes one snapshot of the current step.
+    virtual void write() = 0;
+    /// dump_modify ID keyword value ...
+    virtual void modify(const Args& args);
+    const std::string& id() const { return id_; }
+    int every = 1;
+    long long last_written = -1;
+
+protected:
+    Simulation& sim_;
+    std::string id_, group_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Factories take the simulation, the id, the group and the style's own arguments.
+using PairFactory = std::unique_ptr<Pair> (*)(Simulation&, const Args&);
+using FixFactory = std::unique_ptr<Fix> (*)(Simulation&, const std::string&, const std::string&,
+                                             const Args&);
+using ComputeFactory = std::unique_ptr<Compute> (*)(Simulation&, const std::string&,
+                                                     const std::string&, const Args&);
+using DumpFactory = std::unique_ptr<Dump> (*)(Simulation&, const std::string&, const std::string&,
+                                               const Args&);
+using PairRegistry = Registry<PairFactory>;
+using FixRegistry = Registry<FixFactory>;
+using ComputeRegistry = Registry<ComputeFactory>;
+using DumpRegistry = Registry<DumpFactory>;
+
+} // namespace granula
+
+#define GRANULA_PAIR(name, Type)                                                                   \
+    static const bool GRANULA_CONCAT(granula_pair_registered_, __LINE__) =                         \
+        ::granula::PairRegistry::instance().add(                                                   \
+            name,                                                                                  \
+            [](::granula::Simulation& s, const ::granula::Args& a) -> std::unique_ptr<::granula::Pair> { \
+                return std::make_unique<Type>(s, a);                                               \
+            },                                                                                     \
+            __FILE__)
+
+#define GRANULA_STYLE_(Reg, Base, name, Type)                                                      \
+    static const bool GRANULA_CONCAT(granula_style_registered_, __LINE__) =                        \
+        ::granula::Reg::instance().add(                                                            \
+            name,                                                                                  \
+            [](::granula::Simulation& s, const std::string& id, const std::string& group,          \
+               const ::granula::Args& a) -> std::unique_ptr<::granula::Base> {                     \
+                return std::make_unique<Type>(s, id, group, a);                                    \
+            },                                                                                     \
+            __FILE__)
+
+#define GRANULA_FIX(name, Type) GRANULA_STYLE_(FixRegistry, Fix, name, Type)
+#define GRANULA_COMPUTE(name, Type) GRANULA_STYLE_(ComputeRegistry, Compute, name, Type)
+#define GRANULA_DUMP(name, Type) GRANULA_STYLE_(DumpRegistry, Dump, name, Type)

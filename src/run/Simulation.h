@@ -1,0 +1,98 @@
+#pragma once
+// Everything of one simulated scene: grains, shapes, walls, neighbours, contacts, the style
+// instances, groups, thermo output, step and time. No globals: styles get the Simulation in their
+// constructor. The interpreter owns the Simulation and recreates it on `clear`.
+#include "api/Evaluator.h"
+#include "api/Style.h"
+#include "contact/ContactTable.h"
+#include "grains/Grains.h"
+#include "grains/Shapes.h"
+#include "grains/Walls.h"
+#include "neighbor/NeighborList.h"
+#include "output/Output.h"
+#include "output/Thermo.h"
+#include "run/Groups.h"
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace granula {
+
+class Simulation {
+public:
+    explicit Simulation(Output& output);
+    ~Simulation();
+    Simulation(const Simulation&) = delete;
+    Simulation& operator=(const Simulation&) = delete;
+
+    // --- the scene -----------------------------------------------------------------------------
+    Grains grains;
+    Shapes shapes;
+    Box box;
+    Groups groups;
+    ContactTable contacts;
+    NeighborList neighbors;
+
+    // --- styles --------------------------------------------------------------------------------
+    std::unique_ptr<Pair> pair;
+    std::string pair_style;
+    std::vector<std::unique_ptr<Fix>> fixes;
+    std::vector<std::unique_ptr<Compute>> computes;
+    std::vector<std::unique_ptr<Dump>> dumps;
+
+    Fix* find_fix(const std::string& id) const;
+    Compute* find_compute(const std::string& id) const;
+    Dump* find_dump(const std::string& id) const;
+    void add_fix(std::unique_ptr<Fix> fix);       ///< replaces a fix with the same id (LAMMPS)
+    void remove_fix(const std::string& id);       ///< InputError when absent
+    void add_compute(std::unique_ptr<Compute> compute);
+    void remove_compute(const std::string& id);
+    void add_dump(std::unique_ptr<Dump> dump);
+    void remove_dump(const std::string& id);
+
+    // --- time ----------------------------------------------------------------------------------
+    double dt = 0.0;          ///< time step [s]; 0 until `timestep`
+    long long step = 0;       ///< current step number
+    double time = 0.0;        ///< elapsed simulated time [s]
+    long long run_first = 0, run_last = 0; ///< steps of the current run (for thermo/progress)
+
+    /// Runs n steps (`run N`); `upto` makes N the last step rather than a count.
+    void run(long long n, bool pre = true, bool post = true);
+    /// Set by a fix (halt) or a signal: the run ends after the current step.
+    bool stop_requested = false;
+
+    // --- output and references -----------------------------------------------------------------
+    Output& out;
+    Thermo thermo;
+    Evaluator* evaluator = nullptr; ///< set by the interpreter
+    /// c_ID / c_ID[i] / f_ID / f_ID[i] for expressions and thermo (index 0 = scalar).
+    double reference(char kind, const std::string& id, int index);
+    /// A thermo keyword's value now (step, time, ke, ...), nullopt when unknown.
+    std::optional<double> keyword(const std::string& name);
+
+    // --- derived quantities used by several styles ---------------------------------------------
+    double kinetic_energy() const;   ///< translational + rotational [J/m]
+    double min_grain_mass() const;
+    /// Critical time step estimate sqrt(m_min / k_n) (0 when no pair style yet).
+    double critical_timestep() const;
+
+    std::mt19937_64 rng{12345}; ///< seeded by commands that draw random numbers
+
+    /// Every style's init(): called before a run and when the deck asks for values between runs.
+    void init();
+    /// First forces of a run (the `setup` phase of LAMMPS).
+    void setup();
+    /// One time step of the run loop.
+    void step_once();
+
+private:
+    void integrate_walls();
+    std::vector<Fix*> hook_[6];
+    bool needs_setup_ = true;
+};
+
+} // namespace granula
