@@ -58,7 +58,7 @@ set_target_properties(granula_styles PROPERTIES NO_SYSTEM_FROM_IMPORTED OFF)
 string(REPLACE ";" "\n" GRANULA_STYLE_LIST "${GRANULA_STYLE_SOURCES}")
 file(WRITE ${PROJECT_BINARY_DIR}/style_files.txt "${GRANULA_STYLE_LIST}\n")
 
-add_executable(granula src/main.cpp $<TARGET_OBJECTS:granula_styles>)
+add_executable(granula ${PROJECT_SOURCE_DIR}/src/main.cpp $<TARGET_OBJECTS:granula_styles>)
 target_link_libraries(granula PRIVATE granula_core ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS granula_styles granula MODULES ${VTK_LIBRARIES})
 

@@ -48,12 +48,12 @@ protected:
 // ---------------------------------------------------------------------------------------------
 /// The points in a step where a fix may act (LAMMPS's fix mask, trimmed to what 2D DEM needs).
 enum FixHook : unsigned {
-    initial_integrate = 1u << 0, ///< first half of the time step: move grains
-    post_integrate = 1u << 1,    ///< after the grains moved, before neighbours/forces
-    pre_force = 1u << 2,         ///< forces zeroed, before the pair style
-    post_force = 1u << 3,        ///< after all contact forces: add fields, damping
-    final_integrate = 1u << 4,   ///< second half of the time step: update velocities
-    end_of_step = 1u << 5,       ///< after the step is complete, every `nevery` steps
+    INITIAL_INTEGRATE = 1u << 0, ///< first half of the time step: move grains
+    POST_INTEGRATE = 1u << 1,    ///< after the grains moved, before neighbours/forces
+    PRE_FORCE = 1u << 2,         ///< forces zeroed, before the pair style
+    POST_FORCE = 1u << 3,        ///< after all contact forces: add fields, damping
+    FINAL_INTEGRATE = 1u << 4,   ///< second half of the time step: update velocities
+    END_OF_STEP = 1u << 5,       ///< after the step is complete, every `nevery` steps
 };
 
 class Fix {

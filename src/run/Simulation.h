@@ -12,8 +12,10 @@
 #include "output/Output.h"
 #include "output/Thermo.h"
 #include "run/Groups.h"
+#include "run/Progress.h"
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <random>
@@ -21,6 +23,12 @@
 #include <vector>
 
 namespace granula {
+
+/// region ID block xlo xhi ylo yhi: an axis-aligned rectangle.
+struct Region {
+    double xlo = 0, xhi = 0, ylo = 0, yhi = 0;
+    bool contains(Vec2 p) const { return p.x >= xlo && p.x <= xhi && p.y >= ylo && p.y <= yhi; }
+};
 
 class Simulation {
 public:
@@ -34,6 +42,7 @@ public:
     Shapes shapes;
     Box box;
     Groups groups;
+    std::map<std::string, Region> regions;
     ContactTable contacts;
     NeighborList neighbors;
 
@@ -58,6 +67,8 @@ public:
     double dt = 0.0;          ///< time step [s]; 0 until `timestep`
     long long step = 0;       ///< current step number
     double time = 0.0;        ///< elapsed simulated time [s]
+    /// Changes whenever the state may have changed (each step, each setup): compute caches key on it.
+    long long serial = 0;
     long long run_first = 0, run_last = 0; ///< steps of the current run (for thermo/progress)
 
     /// Runs n steps (`run N`); `upto` makes N the last step rather than a count.
@@ -89,8 +100,15 @@ public:
     /// One time step of the run loop.
     void step_once();
 
+    Progress progress;
+    /// Steps between the cheap sanity checks (NaN, grains outside the walls, huge overlaps).
+    int check_every = 1000;
+    /// Raises RunError naming the step, the grain and the likely cause when the state is broken.
+    void check_state();
+
 private:
     void integrate_walls();
+    void output_step();
     std::vector<Fix*> hook_[6];
     bool needs_setup_ = true;
 };

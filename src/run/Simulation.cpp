@@ -1,0 +1,306 @@
+#include "run/Simulation.h"
+
+#include "core/Error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace granula {
+
+Simulation::Simulation(Output& output) : out(output) {}
+Simulation::~Simulation() = default;
+
+namespace {
+template <class T> T* find_by_id(const std::vector<std::unique_ptr<T>>& list, const std::string& id) {
+    for (const auto& item : list)
+        if (item->id() == id) return item.get();
+    return nullptr;
+}
+template <class T> void remove_by_id(std::vector<std::unique_ptr<T>>& list, const std::string& id,
+                                     const char* kind) {
+    auto it = std::find_if(list.begin(), list.end(), [&](const auto& p) { return p->id() == id; });
+    if (it == list.end()) throw InputError(std::string("Could not find ") + kind + " ID '" + id + "'");
+    list.erase(it);
+}
+} // namespace
+
+Fix* Simulation::find_fix(const std::string& id) const { return find_by_id(fixes, id); }
+Compute* Simulation::find_compute(const std::string& id) const { return find_by_id(computes, id); }
+Dump* Simulation::find_dump(const std::string& id) const { return find_by_id(dumps, id); }
+
+void Simulation::add_fix(std::unique_ptr<Fix> fix) {
+    for (auto& f : fixes)
+        if (f->id() == fix->id()) { // LAMMPS: a fix with an existing ID replaces it in place
+            f = std::move(fix);
+            needs_setup_ = true;
+            return;
+        }
+    fixes.push_back(std::move(fix));
+    needs_setup_ = true;
+}
+void Simulation::remove_fix(const std::string& id) {
+    remove_by_id(fixes, id, "fix");
+    needs_setup_ = true;
+}
+void Simulation::add_compute(std::unique_ptr<Compute> compute) {
+    if (find_compute(compute->id()))
+        throw InputError("Reuse of compute ID '" + compute->id() + "'");
+    computes.push_back(std::move(compute));
+}
+void Simulation::remove_compute(const std::string& id) { remove_by_id(computes, id, "compute"); }
+void Simulation::add_dump(std::unique_ptr<Dump> dump) {
+    if (find_dump(dump->id())) throw InputError("Reuse of dump ID '" + dump->id() + "'");
+    dumps.push_back(std::move(dump));
+}
+void Simulation::remove_dump(const std::string& id) { remove_by_id(dumps, id, "dump"); }
+
+double Simulation::reference(char kind, const std::string& id, int index) {
+    if (kind == 'c') {
+        Compute* c = find_compute(id);
+        if (!c) throw InputError("Compute ID '" + id + "' does not exist");
+        if (index == 0) {
+            if (!c->has_scalar())
+                throw InputError("Compute '" + id + "' does not compute a scalar");
+            return c->scalar();
+        }
+        if (index < 0 || static_cast<std::size_t>(index) > c->vector_size())
+            throw InputError(fmt::format("Compute '{}' vector index {} is out of range (1-{})", id,
+                                         index, c->vector_size()));
+        return c->vector(static_cast<std::size_t>(index));
+    }
+    if (kind == 'f') {
+        Fix* f = find_fix(id);
+        if (!f) throw InputError("Fix ID '" + id + "' does not exist");
+        if (index == 0) {
+            auto value = f->scalar();
+            if (!value) throw InputError("Fix '" + id + "' does not compute a scalar");
+            return *value;
+        }
+        if (index < 0 || static_cast<std::size_t>(index) > f->vector_size())
+            throw InputError(fmt::format("Fix '{}' vector index {} is out of range (1-{})", id,
+                                         index, f->vector_size()));
+        return f->vector(static_cast<std::size_t>(index - 1));
+    }
+    throw InputError(fmt::format("Unknown reference kind '{}_'", kind));
+}
+
+std::optional<double> Simulation::keyword(const std::string& name) {
+    if (name == "step") return static_cast<double>(step);
+    if (name == "elapsed") return static_cast<double>(step - run_first);
+    if (name == "time") return time;
+    if (name == "dt") return dt;
+    if (name == "ke") return kinetic_energy();
+    if (name == "atoms" || name == "grains") return static_cast<double>(grains.count());
+    if (name == "cpu") return progress.elapsed();
+    if (name == "contacts") return static_cast<double>(contacts.points.size());
+    if (name == "nbuild") return static_cast<double>(neighbors.builds);
+    if (box.defined) {
+        if (name == "lx") return box.width();
+        if (name == "ly") return box.height();
+        if (name == "area" || name == "vol") return box.area();
+        if (name.size() == 3 || name.size() == 4 || name.size() == 5) {
+            // xlo xhi ylo yhi: wall positions; f<wall> force, s<wall> stress, v<wall> velocity
+            int side = Box::side_from_name(name);
+            if (side >= 0) return box.wall[side].position;
+            const char q = name[0];
+            side = Box::side_from_name(name.substr(1));
+            if (side >= 0) {
+                if (q == 'f') return box.wall[side].force;
+                if (q == 's') return box.stress(side);
+                if (q == 'v') return box.wall[side].velocity;
+                if (q == 'n') return static_cast<double>(box.wall[side].contacts);
+            }
+        }
+    }
+    return std::nullopt;
+}
+
+double Simulation::kinetic_energy() const {
+    double e = 0.0;
+    for (std::size_t i = 0; i < grains.count(); ++i)
+        e += grains.mass[i] * norm2(grains.v[i]) + grains.inertia[i] * grains.omega[i] * grains.omega[i];
+    return 0.5 * e;
+}
+
+double Simulation::min_grain_mass() const {
+    double m = 1e300;
+    for (double mi : grains.mass) m = std::min(m, mi);
+    return grains.count() ? m : 0.0;
+}
+
+double Simulation::critical_timestep() const {
+    if (!pair || grains.count() == 0) return 0.0;
+    const double k = pair->normal_stiffness();
+    return k > 0 ? std::sqrt(min_grain_mass() / k) : 0.0;
+}
+
+void Simulation::init() {
+    ++serial;
+    for (int h = 0; h < 6; ++h) hook_[h].clear();
+    contacts.record = false;
+    for (auto& c : computes) {
+        c->init();
+        contacts.record = contacts.record || c->needs_contacts();
+    }
+    for (auto& d : dumps) {
+        d->init();
+        contacts.record = contacts.record || d->needs_contacts();
+    }
+    if (pair) pair->init();
+    for (auto& f : fixes) {
+        f->init();
+        const unsigned m = f->hooks();
+        for (int h = 0; h < 6; ++h)
+            if (m & (1u << h)) hook_[h].push_back(f.get());
+    }
+}
+
+void Simulation::setup() {
+    init();
+    if (!box.defined) throw InputError("Run command before the box is defined (create_box)");
+    if (!pair && grains.count() > 0) throw InputError("Run with grains but no pair_style");
+    if (dt <= 0.0) throw InputError("Run command before the timestep is set");
+    int integrated = 0;
+    for (auto& f : fixes) integrated += f->integrates() ? 1 : 0;
+    if (integrated == 0 && grains.count() > 0)
+        out.warning("No fix integrates the grains: they will not move");
+    if (integrated > 1) out.warning("More than one fix integrates the grains");
+
+    const double tc = critical_timestep();
+    if (tc > 0) {
+        out.both(fmt::format("  Time step {:.6g} = {:.4g} sqrt(m_min/k_n) (sqrt(m_min/k_n) = {:.6g})\n",
+                             dt, dt / tc, tc));
+        if (dt > 0.3 * tc)
+            out.warning(fmt::format("Time step {:.6g} exceeds 0.3 sqrt(m_min/k_n) = {:.6g}: "
+                                    "contacts may be unstable",
+                                    dt, 0.3 * tc));
+    }
+    neighbors.build(grains, shapes, box);
+    neighbors.last_build_step = step;
+    for (std::size_t i = 0; i < grains.count(); ++i) {
+        grains.f[i] = {};
+        grains.torque[i] = 0.0;
+    }
+    for (auto& w : box.wall) {
+        w.force = w.shear = w.stiffness_sum = 0.0;
+        w.contacts = 0;
+    }
+    ++serial;
+    if (pair) pair->compute();
+    for (Fix* f : hook_[3]) f->post_force(); // forces complete at the start, as LAMMPS's setup
+    for (auto& f : fixes) f->setup();
+    needs_setup_ = false;
+}
+
+void Simulation::integrate_walls() {
+    for (auto& w : box.wall) w.position += w.velocity * dt;
+}
+
+void Simulation::step_once() {
+    ++step;
+    ++serial;
+    time += dt;
+    for (Fix* f : hook_[0]) f->initial_integrate();
+    integrate_walls();
+    for (Fix* f : hook_[1]) f->post_integrate();
+    if (neighbors.needs_rebuild(grains, shapes, step)) {
+        neighbors.build(grains, shapes, box);
+        neighbors.last_build_step = step;
+    }
+    const std::size_t n = grains.count();
+    std::fill(grains.f.begin(), grains.f.begin() + static_cast<std::ptrdiff_t>(n), Vec2{});
+    std::fill(grains.torque.begin(), grains.torque.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
+    for (auto& w : box.wall) {
+        w.force = w.shear = w.stiffness_sum = 0.0;
+        w.contacts = 0;
+    }
+    for (Fix* f : hook_[2]) f->pre_force();
+    if (pair) pair->compute();
+    for (Fix* f : hook_[3]) f->post_force();
+    for (Fix* f : hook_[4]) f->final_integrate();
+    for (Fix* f : hook_[5])
+        if (f->nevery <= 1 || step % f->nevery == 0) f->end_of_step();
+    for (Fix* f : hook_[5])
+        if (f->halt_requested()) stop_requested = true;
+    if (check_every > 0 && step % check_every == 0) check_state();
+}
+
+void Simulation::output_step() {
+    for (auto& d : dumps)
+        if (d->every > 0 && step % d->every == 0 && d->last_written != step) {
+            d->write();
+            d->last_written = step;
+        }
+    if (thermo.every > 0 && step % thermo.every == 0) thermo.line(*this);
+}
+
+void Simulation::check_state() {
+    const std::size_t n = grains.count();
+    for (std::size_t i = 0; i < n; ++i) {
+        const bool finite = std::isfinite(grains.x[i].x) && std::isfinite(grains.x[i].y) &&
+                            std::isfinite(grains.v[i].x) && std::isfinite(grains.v[i].y) &&
+                            std::isfinite(grains.theta[i]) && std::isfinite(grains.omega[i]);
+        if (!finite)
+            throw RunError(fmt::format("Step {}: grain {} has a non-finite position or velocity. "
+                                       "Likely cause: the time step is too large for the contact "
+                                       "stiffness (dt = {:.4g} sqrt(m_min/k_n))",
+                                       step, grains.tag[i], dt / std::max(critical_timestep(), 1e-300)));
+    }
+    if (box.defined) {
+        for (std::size_t i = 0; i < n; ++i) {
+            const double r = grains.size[i] * shapes[grains.shape[i]].bounding_radius;
+            const Vec2 p = grains.x[i];
+            if (p.x < box.wall[xlo].position - r || p.x > box.wall[xhi].position + r ||
+                p.y < box.wall[ylo].position - r || p.y > box.wall[yhi].position + r)
+                throw RunError(fmt::format(
+                    "Step {}: grain {} at ({:.6g}, {:.6g}) has left the box. Likely cause: a time "
+                    "step too large for the stiffness, or a wall moved too fast (servo gain or "
+                    "maximum wall speed)",
+                    step, grains.tag[i], p.x, p.y));
+        }
+    }
+    if (pair) {
+        const double h = pair->max_relative_overlap();
+        if (h > 0.5)
+            throw RunError(fmt::format("Step {}: an overlap reached {:.3g} of a grain's size. "
+                                       "Likely cause: the stiffness is too low for the load, or "
+                                       "the time step too large",
+                                       step, h));
+    }
+}
+
+void Simulation::run(long long n, bool pre, bool post) {
+    if (n < 0) throw InputError("Invalid run length " + std::to_string(n));
+    if (pre || needs_setup_) setup();
+    else init();
+    run_first = step;
+    run_last = step + n;
+    stop_requested = false;
+    for (auto& f : fixes) f->clear_halt();
+    progress.start(run_first, run_last);
+    thermo.header(*this);
+    thermo.line(*this);
+    for (auto& d : dumps)
+        if (d->every > 0 && step % d->every == 0 && d->last_written != step) {
+            d->write();
+            d->last_written = step;
+        }
+    while (step < run_last && !stop_requested) {
+        step_once();
+        output_step();
+        progress.update(step, out);
+    }
+    if (thermo.last_step != step) thermo.line(*this);
+    const double seconds = progress.elapsed();
+    const long long steps = step - run_first;
+    out.both(fmt::format("Loop time of {:.6g} on 1 procs for {} steps with {} atoms\n\n", seconds,
+                         steps, grains.count()));
+    if (post && steps > 0 && grains.count() > 0 && seconds > 0)
+        out.both(fmt::format("Performance: {:.6g} ns/grain-step, {:.6g} steps/s\n\n",
+                             1e9 * seconds / (static_cast<double>(steps) * static_cast<double>(grains.count())),
+                             static_cast<double>(steps) / seconds));
+    if (stop_requested) out.both(fmt::format("Run stopped early at step {}\n", step));
+}
+
+} // namespace granula

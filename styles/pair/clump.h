@@ -1,0 +1,56 @@
+#pragma once
+// pair_style clump: rigid aggregates of overlapping discs (a disc is a clump of one).
+//
+// Contacts are found disc against disc between different grains; each touching member pair is one
+// contact point with its normal along the line of centres, overlap h = r_a + r_b - |x_b - x_a|,
+// and its own tangential spring, kept while that point stays in contact (MODEL.md, contact law).
+// Grain-wall contacts: each member disc against each wall line (a wall has infinite mass).
+//
+// Syntax:  pair_style clump
+//          pair_coeff * * kn K [kt K | ktkn R] [mu M] [damping Z]
+//          pair_coeff * wall kn K ...
+// Units: kn, kt in N/m (per unit thickness), damping as a fraction of critical (pair's m_eff).
+//
+// Only what the scene needs runs: scenes of plain discs take a disc path without member
+// bookkeeping; frictionless runs (mu = 0) keep no tangential springs; the contact table is written
+// only when a compute or dump reads it.
+#include "api/Style.h"
+#include "contact/ContactHistory.h"
+#include "contact/PairCoefficients.h"
+
+namespace granula {
+
+class ClumpPair : public Pair {
+public:
+    ClumpPair(Simulation& sim, const Args& args);
+    void coeff(const Args& args) override;
+    void init() override;
+    void compute() override;
+    double normal_stiffness() const override { return coeff_.grain.kn; }
+    void reset_history() override;
+    double max_relative_overlap() const override { return max_overlap_; }
+    void write_state(BinaryWriter& w) const override;
+    void read_state(BinaryReader& r) override;
+
+    const PairCoefficients& coefficients() const { return coeff_; }
+
+private:
+    template <bool Discs, bool Friction, bool Record> void compute_grains();
+    template <bool Discs, bool Friction, bool Record> void compute_walls();
+    void refresh_members();
+
+    PairCoefficients coeff_;
+    ContactHistory history_;      ///< grain-grain springs, one slot per neighbour pair
+    ContactHistory wall_history_; ///< grain-wall springs, slot = 4 * grain + side
+    long long builds_seen_ = -1;
+    bool all_discs_ = true;
+    bool mu_override_ = false;
+    int max_members_ = 1;
+    double max_overlap_ = 0.0;
+    // World-frame member discs, refreshed once per step (CSR by grain).
+    std::vector<int> member_first_;
+    std::vector<Vec2> member_x_;
+    std::vector<double> member_r_;
+};
+
+} // namespace granula
