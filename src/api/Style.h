@@ -36,7 +36,8 @@ public:
     virtual double normal_stiffness() const = 0;
     /// Drops every tangential spring (e.g. after the deck changed the grains by hand).
     virtual void reset_history() {}
-    /// Largest overlap seen in the last compute, relative to the smallest grain size (failure check).
+    /// Largest overlap seen in the last compute, relative to the smallest grain size (failure
+    /// check).
     virtual double max_relative_overlap() const { return 0.0; }
     virtual void write_state(BinaryWriter&) const {}
     virtual void read_state(BinaryReader&) {}
@@ -58,8 +59,8 @@ enum FixHook : unsigned {
 
 class Fix {
 public:
-    Fix(Simulation& sim, std::string id, std::string group) :
-        sim_(sim), id_(std::move(id)), group_(std::move(group)) {}
+    Fix(Simulation& sim, std::string id, std::string group)
+        : sim_(sim), id_(std::move(id)), group_(std::move(group)) {}
     virtual ~Fix() = default;
 
     virtual unsigned hooks() const = 0;
@@ -107,8 +108,8 @@ private:
 /// per-grain / per-contact data read by dumps. Results are cached for the step they were made in.
 class Compute {
 public:
-    Compute(Simulation& sim, std::string id, std::string group) :
-        sim_(sim), id_(std::move(id)), group_(std::move(group)) {}
+    Compute(Simulation& sim, std::string id, std::string group)
+        : sim_(sim), id_(std::move(id)), group_(std::move(group)) {}
     virtual ~Compute() = default;
 
     virtual void init() {}
@@ -143,8 +144,8 @@ private:
 // ---------------------------------------------------------------------------------------------
 class Dump {
 public:
-    Dump(Simulation& sim, std::string id, std::string group) :
-        sim_(sim), id_(std::move(id)), group_(std::move(group)) {}
+    Dump(Simulation& sim, std::string id, std::string group)
+        : sim_(sim), id_(std::move(id)), group_(std::move(group)) {}
     virtual ~Dump() = default;
     virtual void init() {}
     virtual bool needs_contacts() const { return false; }
@@ -165,11 +166,11 @@ protected:
 // Factories take the simulation, the id, the group and the style's own arguments.
 using PairFactory = std::unique_ptr<Pair> (*)(Simulation&, const Args&);
 using FixFactory = std::unique_ptr<Fix> (*)(Simulation&, const std::string&, const std::string&,
-                                             const Args&);
+                                            const Args&);
 using ComputeFactory = std::unique_ptr<Compute> (*)(Simulation&, const std::string&,
-                                                     const std::string&, const Args&);
+                                                    const std::string&, const Args&);
 using DumpFactory = std::unique_ptr<Dump> (*)(Simulation&, const std::string&, const std::string&,
-                                               const Args&);
+                                              const Args&);
 using PairRegistry = Registry<PairFactory>;
 using FixRegistry = Registry<FixFactory>;
 using ComputeRegistry = Registry<ComputeFactory>;
@@ -181,9 +182,8 @@ using DumpRegistry = Registry<DumpFactory>;
     static const bool GRANULA_CONCAT(granula_pair_registered_, __LINE__) =                         \
         ::granula::PairRegistry::instance().add(                                                   \
             name,                                                                                  \
-            [](::granula::Simulation& s, const ::granula::Args& a) -> std::unique_ptr<::granula::Pair> { \
-                return std::make_unique<Type>(s, a);                                               \
-            },                                                                                     \
+            [](::granula::Simulation& s, const ::granula::Args& a)                                 \
+                -> std::unique_ptr<::granula::Pair> { return std::make_unique<Type>(s, a); },      \
             __FILE__)
 
 #define GRANULA_STYLE_(Reg, Base, name, Type)                                                      \

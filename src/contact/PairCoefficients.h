@@ -43,23 +43,33 @@ void PairCoefficients::parse(const Args& args, const std::string& style, Extra&&
             if (k + 1 >= args.size()) throw InputError("Missing value after '" + w + "'");
             return parse_double(args[k + 1], what);
         };
-        if (w == "kn") law.kn = value("kn");
-        else if (w == "kt") { law.kt = value("kt"); kt_given = true; kt_ratio_set = false; }
-        else if (w == "ktkn") { kt_ratio = value("ktkn"); kt_ratio_set = true; kt_given = true; }
-        else if (w == "mu") law.mu = value("mu");
-        else if (w == "damping") law.zeta = value("damping");
+        if (w == "kn")
+            law.kn = value("kn");
+        else if (w == "kt") {
+            law.kt = value("kt");
+            kt_given = true;
+            kt_ratio_set = false;
+        } else if (w == "ktkn") {
+            kt_ratio = value("ktkn");
+            kt_ratio_set = true;
+            kt_given = true;
+        } else if (w == "mu")
+            law.mu = value("mu");
+        else if (w == "damping")
+            law.zeta = value("damping");
         else {
             const std::size_t used = extra(k, args);
             if (used == 0)
-                unknown_keyword(w, "pair_coeff for pair_style " + style,
-                                "kn kt ktkn mu damping");
+                unknown_keyword(w, "pair_coeff for pair_style " + style, "kn kt ktkn mu damping");
             k += used;
             continue;
         }
         k += 2;
     }
-    if (kt_ratio_set) law.kt = kt_ratio * law.kn;
-    else if (!kt_given && law.kt == 0.0) law.kt = law.kn; // the study's k_t = k_n
+    if (kt_ratio_set)
+        law.kt = kt_ratio * law.kn;
+    else if (!kt_given && law.kt == 0.0)
+        law.kt = law.kn; // the study's k_t = k_n
     if (law.kn < 0 || law.kt < 0 || law.mu < 0 || law.zeta < 0)
         throw InputError("pair_coeff values must be non-negative");
     if (walls) {

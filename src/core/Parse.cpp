@@ -34,13 +34,12 @@ bool parse_bool(const std::string& word, const std::string& what) {
 }
 
 void require_args(const Args& args, std::size_t n, const std::string& usage) {
-    if (args.size() < n)
-        throw InputError("Illegal command: too few arguments. Usage: " + usage);
+    if (args.size() < n) throw InputError("Illegal command: too few arguments. Usage: " + usage);
 }
 
 void unknown_keyword(const std::string& word, const std::string& where, const std::string& valid) {
-    throw InputError("Unknown keyword '" + word + "' in " + where + ". Valid keywords are: " +
-                     valid);
+    throw InputError("Unknown keyword '" + word + "' in " + where +
+                     ". Valid keywords are: " + valid);
 }
 
 } // namespace granula

@@ -3,7 +3,8 @@
 namespace granula {
 
 namespace {
-template <class T> void permute_column(std::vector<T>& column, const std::vector<std::size_t>& order) {
+template <class T>
+void permute_column(std::vector<T>& column, const std::vector<std::size_t>& order) {
     std::vector<T> out(column.size());
     for (std::size_t r = 0; r < order.size(); ++r) out[r] = column[order[r]];
     column.swap(out);

@@ -12,23 +12,23 @@ namespace granula {
 
 struct Grains {
     // Kinematics (world frame).
-    std::vector<Vec2> x;          ///< centre of mass [m]
-    std::vector<Vec2> v;          ///< velocity [m/s]
-    std::vector<double> theta;    ///< orientation [rad]
-    std::vector<double> omega;    ///< angular velocity [rad/s]
+    std::vector<Vec2> x;       ///< centre of mass [m]
+    std::vector<Vec2> v;       ///< velocity [m/s]
+    std::vector<double> theta; ///< orientation [rad]
+    std::vector<double> omega; ///< angular velocity [rad/s]
     // Loads, zeroed every step before the pair and the walls add theirs.
-    std::vector<Vec2> f;          ///< force [N/m]
-    std::vector<double> torque;   ///< torque about the centre [N]
+    std::vector<Vec2> f;        ///< force [N/m]
+    std::vector<double> torque; ///< torque about the centre [N]
     // Inertia (per unit thickness).
-    std::vector<double> mass;     ///< [kg/m]
-    std::vector<double> inertia;  ///< about the centre of mass [kg m]
+    std::vector<double> mass;    ///< [kg/m]
+    std::vector<double> inertia; ///< about the centre of mass [kg m]
     // Identity.
-    std::vector<int> shape;       ///< row in the shape table
-    std::vector<double> size;     ///< scale applied to the shape [m]
-    std::vector<double> density;  ///< [kg/m^3]
-    std::vector<int> tag;         ///< user-visible id, 1-based, stable across sorting
+    std::vector<int> shape;          ///< row in the shape table
+    std::vector<double> size;        ///< scale applied to the shape [m]
+    std::vector<double> density;     ///< [kg/m^3]
+    std::vector<int> tag;            ///< user-visible id, 1-based, stable across sorting
     std::vector<std::uint32_t> mask; ///< group bits; bit 0 is group "all"
-    std::vector<double> mu;       ///< friction coefficient override (<0: the pair's value)
+    std::vector<double> mu;          ///< friction coefficient override (<0: the pair's value)
 
     std::size_t size_count() const { return x.size(); }
     std::size_t count() const { return x.size(); }

@@ -38,8 +38,8 @@ void add_arc(ArcIntegrals& acc, Vec2 c, double r, double a, double b) {
             const double x = c.x + r * ct, y = c.y + r * st;
             const double dx = -r * st, dy = r * ct; // d(point)/dt
             acc.area += w * 0.5 * (x * dy - y * dx);
-            acc.mx += w * 0.5 * x * x * dy;              // int x dA = oint x^2/2 dy
-            acc.my += -w * 0.5 * y * y * dx;             // int y dA = -oint y^2/2 dx
+            acc.mx += w * 0.5 * x * x * dy;                       // int x dA = oint x^2/2 dy
+            acc.my += -w * 0.5 * y * y * dx;                      // int y dA = -oint y^2/2 dx
             acc.j += w * (x * x * x * dy - y * y * y * dx) / 3.0; // int (x^2+y^2) dA
         }
     }
@@ -64,7 +64,10 @@ AreaMoments union_of_discs_moments(const std::vector<Vec2>& centres,
                 hidden = j < i;
                 continue;
             }
-            if (dist + ri <= rj) { hidden = true; break; } // disc i inside disc j
+            if (dist + ri <= rj) {
+                hidden = true;
+                break;
+            } // disc i inside disc j
             if (dist >= ri + rj || dist + rj <= ri) continue;
             const double centre_angle = std::atan2(dc.y, dc.x);
             const double half = std::acos(
@@ -127,8 +130,8 @@ int Shapes::add_disc(const std::string& name) {
     return add_clump(name, {Vec2{}}, {1.0}, 0.0);
 }
 
-int Shapes::add_clump(const std::string& name, std::vector<Vec2> centres,
-                      std::vector<double> radii, double alpha) {
+int Shapes::add_clump(const std::string& name, std::vector<Vec2> centres, std::vector<double> radii,
+                      double alpha) {
     if (centres.empty() || centres.size() != radii.size())
         throw InputError("Shape '" + name + "': a clump needs one radius per disc");
     for (double r : radii)
@@ -222,8 +225,10 @@ int Shapes::add_polygon(const std::string& name, std::vector<Vec2> v, double alp
 int Shapes::add_hexagon(const std::string& name, double alpha) {
     const double lo = 1.0 - std::sqrt(3.0) / 2.0;
     if (!(alpha >= lo - 1e-12 && alpha <= 0.5))
-        throw InputError("Shape '" + name + "': hexagon alpha must lie in [1 - sqrt(3)/2, 0.5] = "
-                         "[0.1340, 0.5], got " + std::to_string(alpha));
+        throw InputError("Shape '" + name +
+                         "': hexagon alpha must lie in [1 - sqrt(3)/2, 0.5] = "
+                         "[0.1340, 0.5], got " +
+                         std::to_string(alpha));
     const double beta = pi / 3.0 - std::acos(std::clamp(1.0 - alpha, -1.0, 1.0));
     std::vector<Vec2> v;
     for (int k = 0; k < 3; ++k) {
@@ -251,7 +256,8 @@ int Shapes::max_features() const {
 }
 
 bool Shapes::has_kind(ShapeKind kind) const {
-    return std::any_of(info_.begin(), info_.end(), [&](const ShapeInfo& s) { return s.kind == kind; });
+    return std::any_of(info_.begin(), info_.end(),
+                       [&](const ShapeInfo& s) { return s.kind == kind; });
 }
 
 } // namespace granula

@@ -11,11 +11,11 @@ namespace granula {
 enum WallSide : int { xlo = 0, xhi = 1, ylo = 2, yhi = 3 };
 
 struct Wall {
-    double position = 0.0; ///< x of an x-wall, y of a y-wall [m]
-    double velocity = 0.0; ///< along the axis [m/s]
-    double force = 0.0;    ///< normal force the grains push on it, outward positive [N/m]
-    double shear = 0.0;    ///< tangential force on it [N/m]
-    int contacts = 0;      ///< contact points touching it this step
+    double position = 0.0;      ///< x of an x-wall, y of a y-wall [m]
+    double velocity = 0.0;      ///< along the axis [m/s]
+    double force = 0.0;         ///< normal force the grains push on it, outward positive [N/m]
+    double shear = 0.0;         ///< tangential force on it [N/m]
+    int contacts = 0;           ///< contact points touching it this step
     double stiffness_sum = 0.0; ///< sum of k_n over its contact points (servo gains)
     bool exists = false;
 };
@@ -27,10 +27,14 @@ struct Box {
     /// Inward unit normal of a wall.
     static constexpr Vec2 normal(int side) {
         switch (side) {
-        case xlo: return {1, 0};
-        case xhi: return {-1, 0};
-        case ylo: return {0, 1};
-        default: return {0, -1};
+        case xlo:
+            return {1, 0};
+        case xhi:
+            return {-1, 0};
+        case ylo:
+            return {0, 1};
+        default:
+            return {0, -1};
         }
     }
     double width() const { return wall[xhi].position - wall[xlo].position; }

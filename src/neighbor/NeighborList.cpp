@@ -35,11 +35,20 @@ void NeighborList::build(const Grains& grains, const Shapes& shapes, const Box& 
         ymax = std::max(ymax, grains.x[i].y);
     }
     (void)box;
-    const double cell = std::max(2.0 * rmax + skin_used, 1e-300);
+    // Cells at least as wide as the largest reach, so the 3x3 stencil sees every pair. A grain
+    // far from the others (escaped, or a sparse scene) widens the cells rather than the grid.
+    double cell = std::max(2.0 * rmax + skin_used, 1e-300);
     int nx = 1, ny = 1;
     if (n > 0) {
-        nx = std::clamp(static_cast<int>((xmax - xmin) / cell) + 1, 1, 1 << 14);
-        ny = std::clamp(static_cast<int>((ymax - ymin) / cell) + 1, 1, 1 << 14);
+        const double max_cells = std::max(4.0 * n, 1024.0);
+        double cx = (xmax - xmin) / cell + 1.0, cy = (ymax - ymin) / cell + 1.0;
+        while (cx * cy > max_cells) {
+            cell *= 2.0;
+            cx = (xmax - xmin) / cell + 1.0;
+            cy = (ymax - ymin) / cell + 1.0;
+        }
+        nx = static_cast<int>(cx);
+        ny = static_cast<int>(cy);
     }
     cell_head_.assign(static_cast<std::size_t>(nx) * ny, -1);
     cell_next_.assign(n, -1);

@@ -15,10 +15,10 @@ struct Shapes;
 struct Box;
 
 struct NeighborSettings {
-    double skin = -1.0;   ///< < 0: a default of 0.3 times the smallest bounding radius
-    int every = 1;        ///< check every N steps
-    int delay = 0;        ///< never rebuild before N steps since the last build
-    bool check = true;    ///< false: rebuild every `every` steps regardless of displacement
+    double skin = -1.0; ///< < 0: a default of 0.3 times the smallest bounding radius
+    int every = 1;      ///< check every N steps
+    int delay = 0;      ///< never rebuild before N steps since the last build
+    bool check = true;  ///< false: rebuild every `every` steps regardless of displacement
 };
 
 class NeighborList {

@@ -5,7 +5,9 @@
 namespace granula {
 
 Output::Output() = default;
-Output::~Output() { flush(); }
+Output::~Output() {
+    flush();
+}
 
 void Output::set_screen(const std::string& target) {
     if (target == "none") {

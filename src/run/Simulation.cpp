@@ -12,22 +12,30 @@ Simulation::Simulation(Output& output) : out(output) {}
 Simulation::~Simulation() = default;
 
 namespace {
-template <class T> T* find_by_id(const std::vector<std::unique_ptr<T>>& list, const std::string& id) {
+template <class T>
+T* find_by_id(const std::vector<std::unique_ptr<T>>& list, const std::string& id) {
     for (const auto& item : list)
         if (item->id() == id) return item.get();
     return nullptr;
 }
-template <class T> void remove_by_id(std::vector<std::unique_ptr<T>>& list, const std::string& id,
-                                     const char* kind) {
+template <class T>
+void remove_by_id(std::vector<std::unique_ptr<T>>& list, const std::string& id, const char* kind) {
     auto it = std::find_if(list.begin(), list.end(), [&](const auto& p) { return p->id() == id; });
-    if (it == list.end()) throw InputError(std::string("Could not find ") + kind + " ID '" + id + "'");
+    if (it == list.end())
+        throw InputError(std::string("Could not find ") + kind + " ID '" + id + "'");
     list.erase(it);
 }
 } // namespace
 
-Fix* Simulation::find_fix(const std::string& id) const { return find_by_id(fixes, id); }
-Compute* Simulation::find_compute(const std::string& id) const { return find_by_id(computes, id); }
-Dump* Simulation::find_dump(const std::string& id) const { return find_by_id(dumps, id); }
+Fix* Simulation::find_fix(const std::string& id) const {
+    return find_by_id(fixes, id);
+}
+Compute* Simulation::find_compute(const std::string& id) const {
+    return find_by_id(computes, id);
+}
+Dump* Simulation::find_dump(const std::string& id) const {
+    return find_by_id(dumps, id);
+}
 
 void Simulation::add_fix(std::unique_ptr<Fix> fix) {
     for (auto& f : fixes)
@@ -48,12 +56,16 @@ void Simulation::add_compute(std::unique_ptr<Compute> compute) {
         throw InputError("Reuse of compute ID '" + compute->id() + "'");
     computes.push_back(std::move(compute));
 }
-void Simulation::remove_compute(const std::string& id) { remove_by_id(computes, id, "compute"); }
+void Simulation::remove_compute(const std::string& id) {
+    remove_by_id(computes, id, "compute");
+}
 void Simulation::add_dump(std::unique_ptr<Dump> dump) {
     if (find_dump(dump->id())) throw InputError("Reuse of dump ID '" + dump->id() + "'");
     dumps.push_back(std::move(dump));
 }
-void Simulation::remove_dump(const std::string& id) { remove_by_id(dumps, id, "dump"); }
+void Simulation::remove_dump(const std::string& id) {
+    remove_by_id(dumps, id, "dump");
+}
 
 double Simulation::reference(char kind, const std::string& id, int index) {
     if (kind == 'c') {
@@ -119,7 +131,8 @@ std::optional<double> Simulation::keyword(const std::string& name) {
 double Simulation::kinetic_energy() const {
     double e = 0.0;
     for (std::size_t i = 0; i < grains.count(); ++i)
-        e += grains.mass[i] * norm2(grains.v[i]) + grains.inertia[i] * grains.omega[i] * grains.omega[i];
+        e += grains.mass[i] * norm2(grains.v[i]) +
+             grains.inertia[i] * grains.omega[i] * grains.omega[i];
     return 0.5 * e;
 }
 
@@ -169,8 +182,9 @@ void Simulation::setup() {
 
     const double tc = critical_timestep();
     if (tc > 0) {
-        out.both(fmt::format("  Time step {:.6g} = {:.4g} sqrt(m_min/k_n) (sqrt(m_min/k_n) = {:.6g})\n",
-                             dt, dt / tc, tc));
+        out.both(
+            fmt::format("  Time step {:.6g} = {:.4g} sqrt(m_min/k_n) (sqrt(m_min/k_n) = {:.6g})\n",
+                        dt, dt / tc, tc));
         if (dt > 0.3 * tc)
             out.warning(fmt::format("Time step {:.6g} exceeds 0.3 sqrt(m_min/k_n) = {:.6g}: "
                                     "contacts may be unstable",
@@ -245,7 +259,8 @@ void Simulation::check_state() {
             throw RunError(fmt::format("Step {}: grain {} has a non-finite position or velocity. "
                                        "Likely cause: the time step is too large for the contact "
                                        "stiffness (dt = {:.4g} sqrt(m_min/k_n))",
-                                       step, grains.tag[i], dt / std::max(critical_timestep(), 1e-300)));
+                                       step, grains.tag[i],
+                                       dt / std::max(critical_timestep(), 1e-300)));
     }
     if (box.defined) {
         for (std::size_t i = 0; i < n; ++i) {
@@ -272,8 +287,10 @@ void Simulation::check_state() {
 
 void Simulation::run(long long n, bool pre, bool post) {
     if (n < 0) throw InputError("Invalid run length " + std::to_string(n));
-    if (pre || needs_setup_) setup();
-    else init();
+    if (pre || needs_setup_)
+        setup();
+    else
+        init();
     run_first = step;
     run_last = step + n;
     stop_requested = false;
@@ -298,7 +315,8 @@ void Simulation::run(long long n, bool pre, bool post) {
                          steps, grains.count()));
     if (post && steps > 0 && grains.count() > 0 && seconds > 0)
         out.both(fmt::format("Performance: {:.6g} ns/grain-step, {:.6g} steps/s\n\n",
-                             1e9 * seconds / (static_cast<double>(steps) * static_cast<double>(grains.count())),
+                             1e9 * seconds /
+                                 (static_cast<double>(steps) * static_cast<double>(grains.count())),
                              static_cast<double>(steps) / seconds));
     if (stop_requested) out.both(fmt::format("Run stopped early at step {}\n", step));
 }

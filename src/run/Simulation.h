@@ -56,18 +56,19 @@ public:
     Fix* find_fix(const std::string& id) const;
     Compute* find_compute(const std::string& id) const;
     Dump* find_dump(const std::string& id) const;
-    void add_fix(std::unique_ptr<Fix> fix);       ///< replaces a fix with the same id (LAMMPS)
-    void remove_fix(const std::string& id);       ///< InputError when absent
+    void add_fix(std::unique_ptr<Fix> fix); ///< replaces a fix with the same id (LAMMPS)
+    void remove_fix(const std::string& id); ///< InputError when absent
     void add_compute(std::unique_ptr<Compute> compute);
     void remove_compute(const std::string& id);
     void add_dump(std::unique_ptr<Dump> dump);
     void remove_dump(const std::string& id);
 
     // --- time ----------------------------------------------------------------------------------
-    double dt = 0.0;          ///< time step [s]; 0 until `timestep`
-    long long step = 0;       ///< current step number
-    double time = 0.0;        ///< elapsed simulated time [s]
-    /// Changes whenever the state may have changed (each step, each setup): compute caches key on it.
+    double dt = 0.0;    ///< time step [s]; 0 until `timestep`
+    long long step = 0; ///< current step number
+    double time = 0.0;  ///< elapsed simulated time [s]
+    /// Changes whenever the state may have changed (each step, each setup): compute caches key on
+    /// it.
     long long serial = 0;
     long long run_first = 0, run_last = 0; ///< steps of the current run (for thermo/progress)
 
@@ -86,7 +87,7 @@ public:
     std::optional<double> keyword(const std::string& name);
 
     // --- derived quantities used by several styles ---------------------------------------------
-    double kinetic_energy() const;   ///< translational + rotational [J/m]
+    double kinetic_energy() const; ///< translational + rotational [J/m]
     double min_grain_mass() const;
     /// Critical time step estimate sqrt(m_min / k_n) (0 when no pair style yet).
     double critical_timestep() const;

@@ -16,7 +16,8 @@ void create_box_command(Interpreter& in, const Args& args_in) {
     if (args.size() >= 2 && !sim.regions.count(args[0]) && sim.regions.count(args[1]))
         args.erase(args.begin());
     auto it = sim.regions.find(args[0]);
-    if (it == sim.regions.end()) throw InputError("Create_box region '" + args[0] + "' does not exist");
+    if (it == sim.regions.end())
+        throw InputError("Create_box region '" + args[0] + "' does not exist");
     const Region& r = it->second;
     bool walls[4] = {true, true, true, true};
     if (args.size() > 1) {
@@ -25,7 +26,8 @@ void create_box_command(Interpreter& in, const Args& args_in) {
         for (std::size_t k = 2; k < args.size(); ++k) {
             const int side = Box::side_from_name(args[k]);
             if (side < 0)
-                throw InputError("Unknown wall '" + args[k] + "'. Valid walls are: xlo xhi ylo yhi");
+                throw InputError("Unknown wall '" + args[k] +
+                                 "'. Valid walls are: xlo xhi ylo yhi");
             walls[side] = true;
         }
     }

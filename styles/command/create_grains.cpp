@@ -39,7 +39,8 @@ int resolve_shape(Shapes& shapes, const std::string& kind, double alpha, bool ha
     }
     const int row = shapes.find(kind);
     if (row < 0)
-        throw InputError("Unknown shape '" + kind + "'. Use clump, hexagon, disc or a name defined by the shape command");
+        throw InputError("Unknown shape '" + kind +
+                         "'. Use clump, hexagon, disc or a name defined by the shape command");
     return row;
 }
 
@@ -49,7 +50,8 @@ int next_tag(const Grains& g) {
     return t + 1;
 }
 
-void add_grain(Simulation& sim, Vec2 x, double angle, int shape, double size, double density, int tag) {
+void add_grain(Simulation& sim, Vec2 x, double angle, int shape, double size, double density,
+               int tag) {
     const ShapeInfo& s = sim.shapes[shape];
     const double m = density * s.area * size * size;
     const double I = density * s.polar_moment * size * size * size * size;
@@ -65,20 +67,27 @@ void create_single(Interpreter& in, const Args& args) {
     bool has_alpha = false;
     for (std::size_t k = 5; k < args.size(); k += 2) {
         if (k + 1 >= args.size()) throw InputError("Missing value after '" + args[k] + "'");
-        if (args[k] == "size") size = parse_double(args[k + 1], "size");
-        else if (args[k] == "angle") angle = parse_double(args[k + 1], "angle") * std::numbers::pi / 180.0;
-        else if (args[k] == "density") density = parse_double(args[k + 1], "density");
-        else if (args[k] == "alpha") alpha = parse_double(args[k + 1], "alpha"), has_alpha = true;
-        else unknown_keyword(args[k], "create_grains single", "size angle density alpha");
+        if (args[k] == "size")
+            size = parse_double(args[k + 1], "size");
+        else if (args[k] == "angle")
+            angle = parse_double(args[k + 1], "angle") * std::numbers::pi / 180.0;
+        else if (args[k] == "density")
+            density = parse_double(args[k + 1], "density");
+        else if (args[k] == "alpha")
+            alpha = parse_double(args[k + 1], "alpha"), has_alpha = true;
+        else
+            unknown_keyword(args[k], "create_grains single", "size angle density alpha");
     }
-    if (!(size > 0) || !(density > 0)) throw InputError("create_grains: size and density must be positive");
+    if (!(size > 0) || !(density > 0))
+        throw InputError("create_grains: size and density must be positive");
     const int shape = resolve_shape(sim.shapes, args[4], alpha, has_alpha);
     add_grain(sim, x, angle, shape, size, density, next_tag(sim.grains));
     sim.neighbors.invalidate();
 }
 
 void create_grains_command(Interpreter& in, const Args& args) {
-    require_args(args, 1, "create_grains N shape KIND ... | create_grains single X Y shape NAME ...");
+    require_args(args, 1,
+                 "create_grains N shape KIND ... | create_grains single X Y shape NAME ...");
     if (args[0] == "single") return create_single(in, args);
     Simulation& sim = in.sim();
     if (!sim.box.defined) throw InputError("Create_grains command before create_box");
@@ -94,19 +103,28 @@ void create_grains_command(Interpreter& in, const Args& args) {
         if (k + 1 >= args.size()) throw InputError("Missing value after '" + args[k] + "'");
         const std::string& w = args[k];
         const std::string& v = args[k + 1];
-        if (w == "shape") kind = v;
-        else if (w == "alpha") alpha = parse_double(v, "alpha"), has_alpha = true;
-        else if (w == "radius") radius = parse_double(v, "radius");
-        else if (w == "area_ratio") ratio = parse_double(v, "area_ratio");
-        else if (w == "density") density = parse_double(v, "density");
-        else if (w == "seed") seed = parse_int(v, "seed");
-        else if (w == "attempts") attempts = parse_int(v, "attempts");
+        if (w == "shape")
+            kind = v;
+        else if (w == "alpha")
+            alpha = parse_double(v, "alpha"), has_alpha = true;
+        else if (w == "radius")
+            radius = parse_double(v, "radius");
+        else if (w == "area_ratio")
+            ratio = parse_double(v, "area_ratio");
+        else if (w == "density")
+            density = parse_double(v, "density");
+        else if (w == "seed")
+            seed = parse_int(v, "seed");
+        else if (w == "attempts")
+            attempts = parse_int(v, "attempts");
         else if (w == "region") {
             auto it = sim.regions.find(v);
-            if (it == sim.regions.end()) throw InputError("create_grains region '" + v + "' does not exist");
+            if (it == sim.regions.end())
+                throw InputError("create_grains region '" + v + "' does not exist");
             region = it->second;
         } else
-            unknown_keyword(w, "create_grains", "shape alpha radius area_ratio density seed region attempts");
+            unknown_keyword(w, "create_grains",
+                            "shape alpha radius area_ratio density seed region attempts");
     }
     if (kind.empty()) throw InputError("create_grains needs 'shape KIND'");
     if (!(radius > 0)) throw InputError("create_grains needs 'radius RM' > 0");
@@ -152,9 +170,11 @@ void create_grains_command(Interpreter& in, const Args& args) {
         const std::size_t k = order[q];
         const double r = size[k] * bound;
         circle_area += std::numbers::pi * r * r;
-        const double x0 = region.xlo + r, x1 = region.xhi - r, y0 = region.ylo + r, y1 = region.yhi - r;
+        const double x0 = region.xlo + r, x1 = region.xhi - r, y0 = region.ylo + r,
+                     y1 = region.yhi - r;
         if (x1 < x0 || y1 < y0)
-            throw InputError(fmt::format("create_grains: a grain of radius {:.4g} does not fit in the region", r));
+            throw InputError(fmt::format(
+                "create_grains: a grain of radius {:.4g} does not fit in the region", r));
         bool placed = false;
         for (long long a = 0; a < attempts && !placed; ++a) {
             const Vec2 p{x0 + (x1 - x0) * uniform01(rng), y0 + (y1 - y0) * uniform01(rng)};
@@ -198,9 +218,10 @@ void create_grains_command(Interpreter& in, const Args& args) {
     int tag = next_tag(g);
     for (std::size_t k : rows) add_grain(sim, pos[k], angle[k], shape, size[k], density, tag++);
     sim.neighbors.invalidate();
-    in.output().both(fmt::format("Created {} grains of shape {} (bounding circles cover {:.4f} of the region)\n",
-                                 n, sim.shapes[shape].name,
-                                 circle_area / ((region.xhi - region.xlo) * (region.yhi - region.ylo))));
+    in.output().both(
+        fmt::format("Created {} grains of shape {} (bounding circles cover {:.4f} of the region)\n",
+                    n, sim.shapes[shape].name,
+                    circle_area / ((region.xhi - region.xlo) * (region.yhi - region.ylo))));
 }
 } // namespace
 } // namespace granula

@@ -6,7 +6,8 @@ namespace {
 void dimension_command(Interpreter&, const Args& args) {
     require_args(args, 1, "dimension 2");
     if (args[0] != "2")
-        throw InputError("Illegal dimension '" + args[0] + "': Granula is two-dimensional (dimension 2)");
+        throw InputError("Illegal dimension '" + args[0] +
+                         "': Granula is two-dimensional (dimension 2)");
 }
 } // namespace
 } // namespace granula

@@ -22,9 +22,13 @@ void add_ids(Grains& g, std::uint32_t bit, const Args& args) {
             if (o == "<>" && args.size() < 5) throw InputError("group id <> needs two values");
             for (std::size_t i = 0; i < g.count(); ++i) {
                 const long long t = g.tag[i];
-                const bool in = o == "<" ? t < a : o == "<=" ? t <= a : o == ">" ? t > a
-                              : o == ">=" ? t >= a : o == "==" ? t == a : o == "!=" ? t != a
-                              : (t >= a && t <= b);
+                const bool in = o == "<"    ? t < a
+                                : o == "<=" ? t <= a
+                                : o == ">"  ? t > a
+                                : o == ">=" ? t >= a
+                                : o == "==" ? t == a
+                                : o == "!=" ? t != a
+                                            : (t >= a && t <= b);
                 if (in) g.mask[i] |= bit;
             }
             return;
@@ -38,8 +42,9 @@ void add_ids(Grains& g, std::uint32_t bit, const Args& args) {
         } else {
             lo = parse_int(w.substr(0, c1), "group id range");
             const auto c2 = w.find(':', c1 + 1);
-            hi = parse_int(w.substr(c1 + 1, c2 == std::string::npos ? std::string::npos : c2 - c1 - 1),
-                           "group id range");
+            hi = parse_int(
+                w.substr(c1 + 1, c2 == std::string::npos ? std::string::npos : c2 - c1 - 1),
+                "group id range");
             if (c2 != std::string::npos) stride = parse_int(w.substr(c2 + 1), "group id stride");
             if (stride <= 0) throw InputError("Illegal group id range '" + w + "'");
         }
@@ -62,8 +67,7 @@ void group_command(Interpreter& in, const Args& args) {
         sim.groups.remove(name);
         return;
     }
-    if (name == "all" && style != "clear")
-        throw InputError("Cannot change group 'all'");
+    if (name == "all" && style != "clear") throw InputError("Cannot change group 'all'");
     const std::uint32_t bit = sim.groups.find_or_create(name);
     if (style == "clear") {
         if (name == "all") throw InputError("Cannot clear group 'all'");
@@ -74,7 +78,8 @@ void group_command(Interpreter& in, const Args& args) {
     } else if (style == "region") {
         require_args(args, 3, "group ID region R");
         auto it = sim.regions.find(args[2]);
-        if (it == sim.regions.end()) throw InputError("Group region '" + args[2] + "' does not exist");
+        if (it == sim.regions.end())
+            throw InputError("Group region '" + args[2] + "' does not exist");
         for (std::size_t i = 0; i < g.count(); ++i)
             if (it->second.contains(g.x[i])) g.mask[i] |= bit;
     } else if (style == "shape") {
@@ -99,7 +104,8 @@ void group_command(Interpreter& in, const Args& args) {
                 for (auto b : bits) in_group = in_group && (g.mask[i] & b);
             } else {
                 in_group = g.mask[i] & bits[0];
-                for (std::size_t b = 1; b < bits.size(); ++b) in_group = in_group && !(g.mask[i] & bits[b]);
+                for (std::size_t b = 1; b < bits.size(); ++b)
+                    in_group = in_group && !(g.mask[i] & bits[b]);
             }
             if (in_group) g.mask[i] |= bit;
         }

@@ -12,7 +12,8 @@ void neighbor_command(Interpreter& in, const Args& args) {
     const double skin = parse_double(args[0], "neighbor skin");
     if (skin < 0) throw InputError("Illegal neighbor skin '" + args[0] + "': must be >= 0");
     if (args.size() > 1 && args[1] != "bin")
-        throw InputError("Unknown neighbor style '" + args[1] + "'. Valid neighbor styles are: bin");
+        throw InputError("Unknown neighbor style '" + args[1] +
+                         "'. Valid neighbor styles are: bin");
     in.sim().neighbors.settings.skin = skin;
     in.sim().neighbors.invalidate();
 }
@@ -22,10 +23,14 @@ void neigh_modify_command(Interpreter& in, const Args& args) {
     NeighborSettings& s = in.sim().neighbors.settings;
     for (std::size_t k = 0; k < args.size(); k += 2) {
         if (k + 1 >= args.size()) throw InputError("Missing value after '" + args[k] + "'");
-        if (args[k] == "every") s.every = static_cast<int>(parse_int(args[k + 1], "every"));
-        else if (args[k] == "delay") s.delay = static_cast<int>(parse_int(args[k + 1], "delay"));
-        else if (args[k] == "check") s.check = parse_bool(args[k + 1], "check");
-        else unknown_keyword(args[k], "neigh_modify", "every delay check");
+        if (args[k] == "every")
+            s.every = static_cast<int>(parse_int(args[k + 1], "every"));
+        else if (args[k] == "delay")
+            s.delay = static_cast<int>(parse_int(args[k + 1], "delay"));
+        else if (args[k] == "check")
+            s.check = parse_bool(args[k + 1], "check");
+        else
+            unknown_keyword(args[k], "neigh_modify", "every delay check");
     }
     if (s.every < 1) throw InputError("Illegal neigh_modify every: must be >= 1");
     if (s.delay < 0) throw InputError("Illegal neigh_modify delay: must be >= 0");

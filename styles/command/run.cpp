@@ -11,13 +11,18 @@ void run_command(Interpreter& in, const Args& args) {
     long long n = parse_int(args[0], "run");
     bool upto = false, pre = true, post = true;
     for (std::size_t k = 1; k < args.size(); ++k) {
-        if (args[k] == "upto") upto = true;
-        else if (args[k] == "pre" && k + 1 < args.size()) pre = parse_bool(args[++k], "run pre");
-        else if (args[k] == "post" && k + 1 < args.size()) post = parse_bool(args[++k], "run post");
-        else unknown_keyword(args[k], "run", "upto pre post");
+        if (args[k] == "upto")
+            upto = true;
+        else if (args[k] == "pre" && k + 1 < args.size())
+            pre = parse_bool(args[++k], "run pre");
+        else if (args[k] == "post" && k + 1 < args.size())
+            post = parse_bool(args[++k], "run post");
+        else
+            unknown_keyword(args[k], "run", "upto pre post");
     }
     if (upto) n -= sim.step;
-    if (n < 0) throw InputError("Invalid run command: N = " + args[0] + " is before the current step");
+    if (n < 0)
+        throw InputError("Invalid run command: N = " + args[0] + " is before the current step");
     sim.run(n, pre, post);
 }
 } // namespace

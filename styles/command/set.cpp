@@ -32,18 +32,27 @@ void set_command(Interpreter& in, const Args& args) {
         const std::string& w = args[k];
         const double v = parse_double(args[k + 1], "set " + w);
         for (std::size_t i : rows) {
-            if (w == "x") g.x[i].x = v, moved = true;
-            else if (w == "y") g.x[i].y = v, moved = true;
-            else if (w == "angle") g.theta[i] = v * M_PI / 180.0;
-            else if (w == "vx") g.v[i].x = v;
-            else if (w == "vy") g.v[i].y = v;
-            else if (w == "omega") g.omega[i] = v;
-            else if (w == "mu") g.mu[i] = v;
+            if (w == "x")
+                g.x[i].x = v, moved = true;
+            else if (w == "y")
+                g.x[i].y = v, moved = true;
+            else if (w == "angle")
+                g.theta[i] = v * M_PI / 180.0;
+            else if (w == "vx")
+                g.v[i].x = v;
+            else if (w == "vy")
+                g.v[i].y = v;
+            else if (w == "omega")
+                g.omega[i] = v;
+            else if (w == "mu")
+                g.mu[i] = v;
             else if (w == "density" || w == "size") {
                 if (!(v > 0)) throw InputError("set " + w + " must be positive");
                 const ShapeInfo& s = sim.shapes[g.shape[i]];
-                if (w == "density") g.density[i] = v;
-                else g.size[i] = v, moved = true;
+                if (w == "density")
+                    g.density[i] = v;
+                else
+                    g.size[i] = v, moved = true;
                 g.mass[i] = g.density[i] * s.area * g.size[i] * g.size[i];
                 g.inertia[i] = g.density[i] * s.polar_moment * std::pow(g.size[i], 4);
             } else

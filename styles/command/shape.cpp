@@ -1,9 +1,9 @@
 // shape NAME disc
-// shape NAME clump x1 y1 r1 x2 y2 r2 ...        body-frame discs (recentred on the union's centroid)
-// shape NAME trimer alpha A                     the study's three-disc clump, ex-circle radius 1
-// shape NAME polygon x1 y1 x2 y2 x3 y3 ...      convex, any orientation (stored CCW)
-// shape NAME hexagon alpha A                    the study's hexagon, ex-circle radius 1
-// A grain of this shape and size s has all lengths multiplied by s (create_grains ... size s).
+// shape NAME clump x1 y1 r1 x2 y2 r2 ...        body-frame discs (recentred on the union's
+// centroid) shape NAME trimer alpha A                     the study's three-disc clump, ex-circle
+// radius 1 shape NAME polygon x1 y1 x2 y2 x3 y3 ...      convex, any orientation (stored CCW) shape
+// NAME hexagon alpha A                    the study's hexagon, ex-circle radius 1 A grain of this
+// shape and size s has all lengths multiplied by s (create_grains ... size s).
 #include "api/Command.h"
 #include "input/Interpreter.h"
 #include "run/Simulation.h"
@@ -55,8 +55,9 @@ void shape_command(Interpreter& in, const Args& args) {
                          "'. Valid shape kinds are: disc clump trimer polygon hexagon");
     }
     const ShapeInfo& s = shapes[row];
-    in.output().both(fmt::format("Shape {}: area {:.8g}, polar moment {:.8g}, bounding radius {:.8g}\n",
-                                 name, s.area, s.polar_moment, s.bounding_radius));
+    in.output().both(
+        fmt::format("Shape {}: area {:.8g}, polar moment {:.8g}, bounding radius {:.8g}\n", name,
+                    s.area, s.polar_moment, s.bounding_radius));
 }
 } // namespace
 } // namespace granula

@@ -39,11 +39,14 @@ void velocity_command(Interpreter& in, const Args& args) {
             throw InputError("Unknown velocity zero '" + args[2] + "'. Valid: linear angular");
         for (std::size_t i = 0; i < g.count(); ++i)
             if (g.mask[i] & bit) {
-                if (args[2] == "linear") g.v[i] = {};
-                else g.omega[i] = 0;
+                if (args[2] == "linear")
+                    g.v[i] = {};
+                else
+                    g.omega[i] = 0;
             }
     } else {
-        throw InputError("Unknown velocity style '" + args[1] + "'. Valid velocity styles are: set zero");
+        throw InputError("Unknown velocity style '" + args[1] +
+                         "'. Valid velocity styles are: set zero");
     }
 }
 } // namespace

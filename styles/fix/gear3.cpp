@@ -10,8 +10,8 @@ namespace granula {
 
 class Gear3Fix : public IntegratorFix {
 public:
-    Gear3Fix(Simulation& sim, const std::string& id, const std::string& group, const Args& args) :
-        IntegratorFix(sim, id, group, args, "gear3") {}
+    Gear3Fix(Simulation& sim, const std::string& id, const std::string& group, const Args& args)
+        : IntegratorFix(sim, id, group, args, "gear3") {}
     unsigned hooks() const override { return INITIAL_INTEGRATE | FINAL_INTEGRATE; }
 
     void init() override {

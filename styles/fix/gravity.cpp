@@ -9,12 +9,13 @@ namespace granula {
 
 class GravityFix : public Fix {
 public:
-    GravityFix(Simulation& sim, const std::string& id, const std::string& group, const Args& args) :
-        Fix(sim, id, group), bit_(sim.groups.bit(group)) {
+    GravityFix(Simulation& sim, const std::string& id, const std::string& group, const Args& args)
+        : Fix(sim, id, group), bit_(sim.groups.bit(group)) {
         require_args(args, 4, "fix ID group gravity G vector X Y [Z]");
         const double g = parse_double(args[0], "gravity magnitude");
         if (args[1] != "vector")
-            throw InputError("Unknown fix gravity style '" + args[1] + "'. Valid styles are: vector");
+            throw InputError("Unknown fix gravity style '" + args[1] +
+                             "'. Valid styles are: vector");
         Vec2 d{parse_double(args[2], "gravity x"), parse_double(args[3], "gravity y")};
         if (args.size() > 4 && parse_double(args[4], "gravity z") != 0.0)
             throw InputError("fix gravity: the z component must be 0 in 2D");

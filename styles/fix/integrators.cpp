@@ -5,10 +5,11 @@
 namespace granula {
 
 IntegratorFix::IntegratorFix(Simulation& sim, const std::string& id, const std::string& group,
-                             const Args& args, const char* style) :
-    Fix(sim, id, group) {
+                             const Args& args, const char* style)
+    : Fix(sim, id, group) {
     if (!args.empty())
-        throw InputError(std::string("Illegal fix ") + style + " command: unexpected '" + args[0] + "'");
+        throw InputError(std::string("Illegal fix ") + style + " command: unexpected '" + args[0] +
+                         "'");
     bit_ = sim.groups.bit(group);
 }
 

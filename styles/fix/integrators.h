@@ -11,8 +11,8 @@ class Simulation;
 /// Base of the integrators: selects the grains of the group once per run.
 class IntegratorFix : public Fix {
 public:
-    IntegratorFix(Simulation& sim, const std::string& id, const std::string& group, const Args& args,
-                  const char* style);
+    IntegratorFix(Simulation& sim, const std::string& id, const std::string& group,
+                  const Args& args, const char* style);
     void init() override;
     bool integrates() const override { return true; }
 

@@ -9,8 +9,8 @@ namespace granula {
 
 class VerletFix : public IntegratorFix {
 public:
-    VerletFix(Simulation& sim, const std::string& id, const std::string& group, const Args& args) :
-        IntegratorFix(sim, id, group, args, "verlet") {}
+    VerletFix(Simulation& sim, const std::string& id, const std::string& group, const Args& args)
+        : IntegratorFix(sim, id, group, args, "verlet") {}
     unsigned hooks() const override { return INITIAL_INTEGRATE | FINAL_INTEGRATE; }
 
     void initial_integrate() override {

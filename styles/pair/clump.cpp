@@ -9,10 +9,13 @@
 namespace granula {
 
 ClumpPair::ClumpPair(Simulation& sim, const Args& args) : Pair(sim) {
-    if (!args.empty()) throw InputError("Illegal pair_style clump command: unexpected '" + args[0] + "'");
+    if (!args.empty())
+        throw InputError("Illegal pair_style clump command: unexpected '" + args[0] + "'");
 }
 
-void ClumpPair::coeff(const Args& args) { coeff_.parse(args, "clump"); }
+void ClumpPair::coeff(const Args& args) {
+    coeff_.parse(args, "clump");
+}
 
 void ClumpPair::reset_history() {
     history_.clear();
@@ -31,6 +34,13 @@ void ClumpPair::init() {
         if (shapes[s].kind == ShapeKind::clump) all_discs_ = false;
     }
     max_members_ = std::max(1, shapes.max_features());
+    size_buffers();
+    init_step_ = sim_.step;
+    setup_pending_ = true;
+}
+
+void ClumpPair::size_buffers() {
+    const Shapes& shapes = sim_.shapes;
     mu_override_ = std::any_of(sim_.grains.mu.begin(), sim_.grains.mu.end(),
                                [](double m) { return m >= 0.0; });
     const std::size_t n = sim_.grains.count();
@@ -39,12 +49,15 @@ void ClumpPair::init() {
         member_first_[i + 1] = member_first_[i] + shapes[sim_.grains.shape[i]].count;
     member_x_.resize(member_first_[n]);
     member_r_.resize(member_first_[n]);
+    bound_.resize(n);
 }
 
 void ClumpPair::refresh_members() {
     const Grains& g = sim_.grains;
     const Shapes& shapes = sim_.shapes;
     const std::size_t n = g.count();
+    for (std::size_t i = 0; i < n; ++i) bound_[i] = g.size[i] * shapes[g.shape[i]].bounding_radius;
+    if (all_discs_) return;
     for (std::size_t i = 0; i < n; ++i) {
         const ShapeInfo& s = shapes[g.shape[i]];
         const double c = std::cos(g.theta[i]), sn = std::sin(g.theta[i]), scale = g.size[i];
@@ -74,14 +87,14 @@ inline double pair_mu(const Grains& g, int i, int j, double mu, bool override_on
 
 } // namespace
 
-template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_grains() {
+template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_grains(double spring_dt) {
     Grains& g = sim_.grains;
     const NeighborList& nl = sim_.neighbors;
     const ContactLaw& law = coeff_.grain;
-    const double dt = sim_.dt;
+    const double dt = spring_dt;
     const double sqrt_kn2 = 2.0 * law.zeta * std::sqrt(law.kn);
     const int n = static_cast<int>(g.count());
-    const double* bound = nl.bounding_radius.data();
+    const double* bound = bound_.data();
     auto& table = sim_.contacts.points;
     double max_overlap = 0.0;
     ContactLaw point_law = law;
@@ -109,11 +122,12 @@ template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_grains
                 const Vec2 nrm = dist > 0 ? (1.0 / dist) * d : Vec2{1.0, 0.0};
                 const double h = rsum - dist;
                 const Vec2 x = xa + (ra - 0.5 * h) * nrm;
-                const Vec2 vrel = (g.v[j] + cross(g.omega[j], x - g.x[j])) -
-                                  (g.v[i] + cross(g.omega[i], x - xi));
+                const Vec2 vrel =
+                    (g.v[j] + cross(g.omega[j], x - g.x[j])) - (g.v[i] + cross(g.omega[i], x - xi));
                 double xi_t = 0.0;
                 if constexpr (Friction) xi_t = history_.previous_xi(p, feature);
-                const ContactForce cf = contact_force(point_law, h, nrm, vrel, gn, xi_t, dt, Friction);
+                const ContactForce cf =
+                    contact_force(point_law, h, nrm, vrel, gn, xi_t, dt, Friction);
                 if constexpr (Friction) history_.store(p, Spring{feature, xi_t, {}});
                 const Vec2 F = cf.fn * nrm + cf.ft * perp(nrm);
                 apply(g, i, j, x, F);
@@ -142,13 +156,13 @@ template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_grains
     max_overlap_ = max_overlap;
 }
 
-template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_walls() {
+template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_walls(double spring_dt) {
     Grains& g = sim_.grains;
     Box& box = sim_.box;
     const ContactLaw& law = coeff_.wall;
-    const double dt = sim_.dt;
+    const double dt = spring_dt;
     const int n = static_cast<int>(g.count());
-    const double* bound = sim_.neighbors.bounding_radius.data();
+    const double* bound = bound_.data();
     auto& table = sim_.contacts.points;
     double max_overlap = max_overlap_;
     const double damp = 2.0 * law.zeta * std::sqrt(law.kn);
@@ -179,7 +193,8 @@ template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_walls(
                 const Vec2 vrel = wall_velocity - (g.v[i] + cross(g.omega[i], x - g.x[i]));
                 double xi_t = 0.0;
                 if constexpr (Friction) xi_t = wall_history_.previous_xi(slot, feature);
-                const ContactForce cf = contact_force(point_law, h, nrm, vrel, gn, xi_t, dt, Friction);
+                const ContactForce cf =
+                    contact_force(point_law, h, nrm, vrel, gn, xi_t, dt, Friction);
                 if constexpr (Friction) wall_history_.store(slot, Spring{feature, xi_t, {}});
                 const Vec2 F = cf.fn * nrm + cf.ft * perp(nrm);
                 g.f[i] -= F;
@@ -198,7 +213,8 @@ template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_walls(
                 member(g.x[i], bound[i], 0u);
             } else {
                 for (int a = member_first_[i]; a < member_first_[i + 1]; ++a)
-                    member(member_x_[a], member_r_[a], static_cast<std::uint32_t>(a - member_first_[i]));
+                    member(member_x_[a], member_r_[a],
+                           static_cast<std::uint32_t>(a - member_first_[i]));
             }
             if constexpr (Record)
                 for (std::size_t k = table_start; k < table.size(); ++k)
@@ -211,33 +227,47 @@ template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_walls(
 void ClumpPair::compute() {
     const NeighborList& nl = sim_.neighbors;
     const std::size_t n = sim_.grains.count();
-    if (member_first_.size() != n + 1) init();
-    if (!all_discs_) refresh_members();
-    const bool friction = coeff_.grain.frictional() || coeff_.wall.frictional() || mu_override_;
-    if (friction) {
+    if (member_first_.size() != n + 1) size_buffers(); // grains added or removed mid-run
+    refresh_members();
+    // The run's setup recomputes the forces of a step already integrated: the springs keep their
+    // elongation (LAMMPS's shearupdate = 0 in setup), so that splitting a run changes nothing.
+    const bool setup = setup_pending_ && sim_.step == init_step_;
+    setup_pending_ = false;
+    const double spring_dt = setup ? 0.0 : sim_.dt;
+    const bool grain_friction = coeff_.grain.frictional() || mu_override_;
+    const bool wall_friction = coeff_.wall.frictional() || mu_override_;
+    if (grain_friction) {
         if (nl.builds != builds_seen_) {
             history_.remap_current(nl.previous_index);
             builds_seen_ = nl.builds;
         }
         history_.begin_step(nl.pair_count());
-        wall_history_.begin_step(4 * n);
+    } else {
+        history_.clear();
+        builds_seen_ = -1;
     }
+    if (wall_friction)
+        wall_history_.begin_step(4 * n);
+    else
+        wall_history_.clear();
     const bool record = sim_.contacts.record;
     if (record) {
         sim_.contacts.points.clear();
         sim_.contacts.step = sim_.step;
     }
-    // One dispatch per step to the kernel the scene needs.
-    auto run = [&]<bool D, bool F, bool R>() {
-        compute_grains<D, F, R>();
-        compute_walls<D, F, R>();
+    // One dispatch per step to the kernels the scene needs.
+    auto grains = [&]<bool D, bool F>() {
+        record ? compute_grains<D, F, true>(spring_dt) : compute_grains<D, F, false>(spring_dt);
+    };
+    auto walls = [&]<bool D, bool F>() {
+        record ? compute_walls<D, F, true>(spring_dt) : compute_walls<D, F, false>(spring_dt);
     };
     if (all_discs_) {
-        if (friction) record ? run.operator()<true, true, true>() : run.operator()<true, true, false>();
-        else record ? run.operator()<true, false, true>() : run.operator()<true, false, false>();
+        grain_friction ? grains.operator()<true, true>() : grains.operator()<true, false>();
+        wall_friction ? walls.operator()<true, true>() : walls.operator()<true, false>();
     } else {
-        if (friction) record ? run.operator()<false, true, true>() : run.operator()<false, true, false>();
-        else record ? run.operator()<false, false, true>() : run.operator()<false, false, false>();
+        grain_friction ? grains.operator()<false, true>() : grains.operator()<false, false>();
+        wall_friction ? walls.operator()<false, true>() : walls.operator()<false, false>();
     }
 }
 

@@ -33,20 +33,29 @@ public:
     void read_state(BinaryReader& r) override;
 
     const PairCoefficients& coefficients() const { return coeff_; }
+    /// Tangential springs written by the last compute (grain-grain + grain-wall points).
+    std::size_t spring_count() const { return history_.size() + wall_history_.size(); }
 
 private:
-    template <bool Discs, bool Friction, bool Record> void compute_grains();
-    template <bool Discs, bool Friction, bool Record> void compute_walls();
+    template <bool Discs, bool Friction, bool Record> void compute_grains(double spring_dt);
+    template <bool Discs, bool Friction, bool Record> void compute_walls(double spring_dt);
     void refresh_members();
+    void size_buffers();
 
     PairCoefficients coeff_;
     ContactHistory history_;      ///< grain-grain springs, one slot per neighbour pair
     ContactHistory wall_history_; ///< grain-wall springs, slot = 4 * grain + side
     long long builds_seen_ = -1;
+    /// Step at the last init(): a compute at that step is the run's setup, which must not add a
+    /// step's tangential displacement to the springs (the step's motion was already counted).
+    long long init_step_ = -1;
+    bool setup_pending_ = false;
     bool all_discs_ = true;
     bool mu_override_ = false;
     int max_members_ = 1;
     double max_overlap_ = 0.0;
+    /// Bounding radius of each grain now (size * shape radius): grains may grow between rebuilds.
+    std::vector<double> bound_;
     // World-frame member discs, refreshed once per step (CSR by grain).
     std::vector<int> member_first_;
     std::vector<Vec2> member_x_;

@@ -1,0 +1,123 @@
+#pragma once
+// Narrow phase for convex polygons: Moreau's shadow overlap, done as a global separating-axis
+// search (POLYGON-CONTACT.md, sections 1-2).
+//
+// Physics. For two convex polygons the shadow overlap along a direction u is
+//   O(u) = max_{a in A} u.a - min_{b in B} u.b,
+// and its minimum over u (the penetration depth) lies on an edge normal of one of the two
+// polygons. Along an edge normal N_k of A, O(N_k) = -s_k with s_k = min_b N_k.(b - v_k) the SAT
+// separation, so the contact normal is the edge normal with the LARGEST separation over the edges
+// of both polygons. That edge is the reference edge; the edge of the other polygon whose normal is
+// most anti-parallel to it is the incident edge. The shadow of the incident edge on the reference
+// edge (clipping in the reference edge's tangential coordinate) is the common segment; each of its
+// two ends is a vertex of one polygon lying on an edge of the other ("vertex-edge sub-contact"):
+//   - 1 end with h > 0 : corner-edge (CE);  2 ends with h > 0 : edge-edge (EE).
+//   - Mode B' (NormalMode::vertex_edge, default): the end's overlap is the depth of that vertex
+//     behind that edge, measured along that edge's outward normal; the force k h along that
+//     normal is exactly -grad(k h^2 / 2), so the model conserves energy.
+//   - Mode A (NormalMode::common): one common normal n (the reference edge's) for both ends,
+//     h = n.(a - X) with X the incident-edge point at the end (LMGC90's choice).
+// Ends with -alert < h <= 0 are returned too, so that their ids exist before force appears; the
+// caller applies force only for h > 0. Deep overlaps whose clipping leaves no penetrating end get
+// one fallback point at the incident polygon's deepest vertex (never "no contact" when SAT found
+// penetration).
+//
+// Conventions. Polygons are CCW, world frame, with outward unit edge normals; edge k runs from
+// vertex k to vertex k+1. The pair is (i, j), i the lower tag: every normal points from i to j
+// whatever polygon is the reference, and a point's force on j is +k h n (on i, -k h n).
+// A point's id is the canonical feature pair (feature on i, feature on j), a feature being
+// "vertex k" or "edge k": it does not change when the reference edge passes from one polygon to
+// the other. For a wall, the polygon is i and the wall is j (its single feature is edge 0).
+//
+// Cost: no allocation, no virtual call, no trigonometry. Hexagon-hexagon in contact is a brute
+// force SAT (2 x 36 dot products) plus ~60 flops; a pair separated along last step's axis costs
+// one edge (6 dot products). Measured figures: doc/validation/polygon-contact.md.
+#include "contact/ContactTable.h"
+#include "core/Vec2.h"
+
+#include <cstdint>
+
+namespace granula {
+
+/// A convex polygon as the narrow phase sees it: world-frame data cached once per step per grain.
+struct PolygonView {
+    const Vec2* vertex = nullptr;   ///< n vertices, CCW, world frame
+    const Vec2* normal = nullptr;   ///< outward unit normal of edge k (vertex k -> k+1)
+    const double* length = nullptr; ///< length of edge k
+    int n = 0;
+    Vec2 centre; ///< centroid (torque reference of the caller; unused by the geometry)
+};
+
+/// How the overlap and the force direction of an end of the common segment are measured.
+enum class NormalMode : std::uint8_t {
+    vertex_edge, ///< Mode B' (default): along the normal of the edge the vertex touches
+    common,      ///< Mode A: along the reference edge's normal, for both ends (LMGC90)
+};
+
+/// Per-pair persistent state (keep one per pair of grains, in the pair's (i, j) order).
+struct ShadowState {
+    std::int8_t sep_body = -1; ///< last separating axis: -1 none, 0 an edge of i, 1 an edge of j
+    std::int8_t ref_body = -1; ///< last reference edge: -1 none, 0 on i, 1 on j
+    std::int16_t sep_edge = 0;
+    std::int16_t ref_edge = 0;
+
+    void reset() { *this = ShadowState{}; }
+};
+
+/// One end of the common segment (or the fallback point).
+struct ShadowPoint {
+    Vec2 x;               ///< middle of the overlap, world frame
+    Vec2 n;               ///< unit normal from i to j (force on j is +k h n)
+    double h = 0.0;       ///< overlap: > 0 penetration, in (-alert, 0] kept for id stability
+    std::uint32_t id = 0; ///< canonical feature pair, see feature_pair()
+    ContactType type = ContactType::corner_edge; ///< edge_edge when >= 2 points have h > 0
+    bool fallback = false; ///< deepest-vertex fallback of a deep overlap (caller may count it)
+};
+
+// Feature ids: a feature is vertex k (2k) or edge k (2k + 1); the pair id is (on_i << 16) | on_j.
+constexpr std::uint32_t vertex_feature(int k) {
+    return static_cast<std::uint32_t>(k) << 1;
+}
+constexpr std::uint32_t edge_feature(int k) {
+    return (static_cast<std::uint32_t>(k) << 1) | 1u;
+}
+constexpr std::uint32_t feature_pair(std::uint32_t on_i, std::uint32_t on_j) {
+    return (on_i << 16) | (on_j & 0xffffu);
+}
+constexpr std::uint32_t feature_on_i(std::uint32_t id) {
+    return id >> 16;
+}
+constexpr std::uint32_t feature_on_j(std::uint32_t id) {
+    return id & 0xffffu;
+}
+constexpr bool feature_is_edge(std::uint32_t feature) {
+    return (feature & 1u) != 0;
+}
+constexpr int feature_index(std::uint32_t feature) {
+    return static_cast<int>(feature >> 1);
+}
+/// The id the same point has when the roles of i and j are exchanged.
+constexpr std::uint32_t swapped_feature_pair(std::uint32_t id) {
+    return feature_pair(feature_on_j(id), feature_on_i(id));
+}
+
+/// Default hysteresis: keep last step's reference edge while its separation is within
+/// hysteresis_rel x (reference edge length) of the best one.
+inline constexpr double hysteresis_rel = 1e-6;
+
+/// Contact points of polygons i and j (at most 3; 2 except in a deep-overlap fallback).
+/// alert >= 0: pairs separated by more than alert return 0 and cache the separating axis; ends
+/// with h > -alert are returned. hysteresis < 0 means hysteresis_rel x the reference edge length;
+/// 0 switches it off. Returns the number of points written to out.
+int collide(const PolygonView& i, const PolygonView& j, ShadowState& state, double alert,
+            NormalMode mode, ShadowPoint out[4], double hysteresis = -1.0);
+
+/// Contact points of polygon i against a wall (an infinite line through wall_point, with unit
+/// normal wall_normal pointing into the domain, i.e. towards the grains). The wall edge is the
+/// reference edge and is unbounded, so every vertex of i with depth h > -alert is a vertex-edge
+/// sub-contact: a flat face gives 2 points, a corner 1. Normals point from the polygon to the wall
+/// (n = -wall_normal). At most 4 points (the deepest ones, should more vertices be within alert).
+int collide_wall(const PolygonView& i, Vec2 wall_point, Vec2 wall_normal, double alert,
+                 ShadowPoint out[4]);
+
+} // namespace granula

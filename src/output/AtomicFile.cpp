@@ -1,0 +1,46 @@
+#include "output/AtomicFile.h"
+
+#include "core/Error.h"
+
+#include <cstdio>
+#include <system_error>
+
+namespace granula {
+
+AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
+    const auto dir = target_.parent_path();
+    if (!dir.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(dir, ec);
+        if (ec) throw RunError("Cannot create directory '" + dir.string() + "': " + ec.message());
+    }
+    temp_ = dir / ("." + target_.filename().string() + ".tmp");
+}
+
+AtomicFile::~AtomicFile() {
+    if (!committed_) {
+        std::error_code ec;
+        std::filesystem::remove(temp_, ec); // best effort: the target is untouched either way
+    }
+}
+
+void AtomicFile::commit() {
+    std::error_code ec;
+    std::filesystem::rename(temp_, target_, ec);
+    if (ec)
+        throw RunError("Cannot rename '" + temp_.string() + "' to '" + target_.string() +
+                       "': " + ec.message());
+    committed_ = true;
+}
+
+void write_file_atomically(const std::filesystem::path& target, std::string_view content) {
+    AtomicFile file(target);
+    std::FILE* f = std::fopen(file.temp_path().c_str(), "wb");
+    if (!f) throw RunError("Cannot open '" + file.temp_path().string() + "' for writing");
+    const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+    const bool closed = std::fclose(f) == 0;
+    if (!ok || !closed) throw RunError("Cannot write '" + file.temp_path().string() + "'");
+    file.commit();
+}
+
+} // namespace granula

@@ -1,0 +1,34 @@
+#pragma once
+// Files that never exist half-written under their final name: the content goes to a temporary
+// file in the same directory (".NAME.tmp", hidden from file dialogs), which is renamed over the
+// target only once it is complete. rename(2) within one file system is atomic, so a reader (or a
+// run killed mid-way) sees either the previous complete file or the new complete one.
+#include <filesystem>
+#include <string_view>
+
+namespace granula {
+
+class AtomicFile {
+public:
+    /// Creates the target's directory if needed. Nothing is written yet.
+    explicit AtomicFile(std::filesystem::path target);
+    /// Removes the temporary file when commit() was not reached (an error on the way).
+    ~AtomicFile();
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
+
+    /// Where to write the content (a writer opens this path itself).
+    const std::filesystem::path& temp_path() const { return temp_; }
+    const std::filesystem::path& target() const { return target_; }
+    /// Renames the temporary file over the target; throws RunError naming both on failure.
+    void commit();
+
+private:
+    std::filesystem::path target_, temp_;
+    bool committed_ = false;
+};
+
+/// Writes `content` to `target` atomically (temporary file, then rename).
+void write_file_atomically(const std::filesystem::path& target, std::string_view content);
+
+} // namespace granula

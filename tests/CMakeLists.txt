@@ -1,0 +1,19 @@
+# One GoogleTest executable for the whole suite: every tests/**/*.cpp, with the styles linked in
+# (an OBJECT library, so every registration is present) and the granula binary built first for
+# the tests that run it as a child process.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB_RECURSE GRANULA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(granula_tests ${GRANULA_TEST_SOURCES} $<TARGET_OBJECTS:granula_styles>)
+target_link_libraries(granula_tests PRIVATE granula_core GTest::gtest_main ${VTK_LIBRARIES})
+target_include_directories(granula_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(
+  granula_tests PRIVATE GRANULA_BINARY="$<TARGET_FILE:granula>"
+                        GRANULA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                        GRANULA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(granula_tests granula)
+vtk_module_autoinit(TARGETS granula_tests MODULES ${VTK_LIBRARIES})
+
+gtest_discover_tests(granula_tests DISCOVERY_TIMEOUT 60
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
