@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <system_error>
 
+#include <unistd.h>
+
 namespace granula {
 
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
@@ -14,7 +16,10 @@ AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)
         std::filesystem::create_directories(dir, ec);
         if (ec) throw RunError("Cannot create directory '" + dir.string() + "': " + ec.message());
     }
-    temp_ = dir / ("." + target_.filename().string() + ".tmp");
+    std::string name(1, '.'); // built in place: gcc 12 warns falsely on "." + string
+    name += target_.filename().string();
+    name += ".tmp";
+    temp_ = dir / name;
 }
 
 AtomicFile::~AtomicFile() {
@@ -38,8 +43,11 @@ void write_file_atomically(const std::filesystem::path& target, std::string_view
     std::FILE* f = std::fopen(file.temp_path().c_str(), "wb");
     if (!f) throw RunError("Cannot open '" + file.temp_path().string() + "' for writing");
     const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+    // fsync before the rename: after a power cut the new name never points at missing data.
+    const bool synced = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
     const bool closed = std::fclose(f) == 0;
-    if (!ok || !closed) throw RunError("Cannot write '" + file.temp_path().string() + "'");
+    if (!ok || !synced || !closed)
+        throw RunError("Cannot write '" + file.temp_path().string() + "'");
     file.commit();
 }
 
