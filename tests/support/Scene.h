@@ -79,6 +79,26 @@ public:
         sim.pair->coeff(a);
     }
     ClumpPair& clump() { return dynamic_cast<ClumpPair&>(*sim.pair); }
+    /// Another pair style by name (call before pair(), which then sets its coefficients).
+    void pair_style(const std::string& style) {
+        sim.pair = PairRegistry::instance().get(style, "pair style")(sim, {});
+        sim.pair_style = style;
+    }
+    /// The study's hexagon (ex-circle radius 1) for this alpha, created on first use.
+    int hexagon_shape(double alpha) {
+        std::ostringstream name;
+        name.precision(17);
+        name << "hexagon_" << alpha;
+        int row = sim.shapes.find(name.str());
+        if (row < 0) row = sim.shapes.add_hexagon(name.str(), alpha);
+        return row;
+    }
+    /// A convex polygon shape (any orientation; recentred on its centroid).
+    int polygon_shape(const std::string& name, const std::vector<Vec2>& vertices) {
+        int row = sim.shapes.find(name);
+        if (row < 0) row = sim.shapes.add_polygon(name, vertices);
+        return row;
+    }
 
     int disc_shape() {
         int row = sim.shapes.find("disc");

@@ -1,0 +1,571 @@
+#include "styles/pair/polygon_shadow.h"
+
+#include "core/Binary.h"
+#include "run/Simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+namespace granula {
+
+namespace {
+
+constexpr const char* style_name = "polygon/shadow";
+constexpr std::uint32_t state_magic = 0x50534831u; // "PSH1": guards against a foreign buffer
+
+// Accumulates the force F (on j) at point x on grains i and j.
+inline void apply(Grains& g, int i, int j, Vec2 x, Vec2 F) {
+    g.f[i] -= F;
+    g.f[j] += F;
+    g.torque[i] -= cross(x - g.x[i], F);
+    g.torque[j] += cross(x - g.x[j], F);
+}
+
+inline double pair_mu(const Grains& g, int i, int j, double mu, bool override_on) {
+    if (!override_on) return mu;
+    const double mi = g.mu[i] >= 0 ? g.mu[i] : mu, mj = g.mu[j] >= 0 ? g.mu[j] : mu;
+    return std::min(mi, mj);
+}
+
+/// Body-frame coordinates of world point x in a grain at c with rotation (cos, sin).
+inline Vec2 to_body(Vec2 x, Vec2 c, Vec2 rot) {
+    return rotate(x - c, rot.x, -rot.y);
+}
+
+/// Finds the previous spring of each penetrating point: exact feature pair first, then the
+/// nearest unclaimed old spring within tol (ids change when edges slide past each other or
+/// corners are exactly aligned; the point itself moved by O(h)). Returns the springs created.
+inline int match_springs(std::span<const Spring> old, const ShadowPoint* pts, int count,
+                         const Vec2* body, double tol, double* xi) {
+    std::uint64_t claimed = 0;
+    const std::size_t nold = std::min<std::size_t>(old.size(), 64);
+    bool matched[4] = {false, false, false, false};
+    for (int k = 0; k < count; ++k) {
+        xi[k] = 0.0;
+        if (!(pts[k].h > 0.0)) continue;
+        for (std::size_t m = 0; m < nold; ++m)
+            if (!(claimed >> m & 1u) && old[m].feature == pts[k].id) {
+                xi[k] = old[m].xi;
+                claimed |= std::uint64_t{1} << m;
+                matched[k] = true;
+                break;
+            }
+    }
+    int created = 0;
+    for (int k = 0; k < count; ++k) {
+        if (matched[k] || !(pts[k].h > 0.0)) continue;
+        double best = tol * tol;
+        std::size_t pick = nold;
+        for (std::size_t m = 0; m < nold; ++m) {
+            if (claimed >> m & 1u) continue;
+            const double d2 = norm2(old[m].body_point - body[k]);
+            if (d2 < best) {
+                best = d2;
+                pick = m;
+            }
+        }
+        if (pick < nold) {
+            xi[k] = old[pick].xi;
+            claimed |= std::uint64_t{1} << pick;
+        } else {
+            ++created;
+        }
+    }
+    return created;
+}
+
+void write_spring(BinaryWriter& w, int tag_i, int tag_j, const Spring& s) {
+    w.value(tag_i);
+    w.value(tag_j);
+    w.value(s.feature);
+    w.value(s.xi);
+    w.value(s.body_point.x);
+    w.value(s.body_point.y);
+}
+
+void write_shadow_state(BinaryWriter& w, int tag_i, int tag_j, const ShadowState& s) {
+    w.value(tag_i);
+    w.value(tag_j);
+    w.value(s.sep_body);
+    w.value(s.ref_body);
+    w.value(s.sep_edge);
+    w.value(s.ref_edge);
+}
+
+} // namespace
+
+PolygonShadowPair::PolygonShadowPair(Simulation& sim, const Args& args) : Pair(sim) {
+    if (!args.empty())
+        throw InputError("Illegal pair_style polygon/shadow command: unexpected '" + args[0] + "'");
+}
+
+void PolygonShadowPair::coeff(const Args& args) {
+    NormalMode mode = mode_;
+    double alert = alert_, hysteresis = hysteresis_;
+    coeff_.parse(args, style_name, [&](std::size_t k, const Args& a) -> std::size_t {
+        const std::string& w = a[k];
+        if (w != "normal" && w != "alert" && w != "hysteresis")
+            unknown_keyword(w, "pair_coeff for pair_style polygon/shadow",
+                            "kn kt ktkn mu damping normal alert hysteresis");
+        if (k + 1 >= a.size()) throw InputError("Missing value after '" + w + "'");
+        const std::string& v = a[k + 1];
+        if (w == "normal") {
+            if (v == "edge")
+                mode = NormalMode::vertex_edge;
+            else if (v == "common")
+                mode = NormalMode::common;
+            else
+                throw InputError("Unknown pair_coeff normal mode '" + v +
+                                 "'. Valid modes are: edge common");
+        } else if (w == "alert") {
+            alert = parse_double(v, "alert distance");
+            if (alert < 0) throw InputError("pair_coeff alert must be >= 0, not '" + v + "'");
+        } else {
+            hysteresis = parse_double(v, "hysteresis");
+            if (hysteresis < 0)
+                throw InputError("pair_coeff hysteresis must be >= 0, not '" + v + "'");
+        }
+        return 2;
+    });
+    mode_ = mode;
+    alert_ = alert;
+    hysteresis_ = hysteresis;
+}
+
+void PolygonShadowPair::reset_history() {
+    history_.clear();
+    wall_history_.clear();
+    state_.clear();
+    builds_seen_ = -1;
+    restore_pending_ = false;
+    saved_springs_.clear();
+    saved_states_.clear();
+}
+
+void PolygonShadowPair::init() {
+    coeff_.check(style_name);
+    size_buffers();
+    init_step_ = sim_.step;
+    setup_pending_ = true;
+    deep_warned_ = false;
+}
+
+void PolygonShadowPair::size_buffers() {
+    const Grains& g = sim_.grains;
+    const Shapes& shapes = sim_.shapes;
+    const std::size_t n = g.count();
+    for (std::size_t i = 0; i < n; ++i) {
+        const ShapeInfo& s = shapes[g.shape[i]];
+        if (s.kind != ShapeKind::polygon)
+            throw InputError(fmt::format("pair_style polygon/shadow cannot handle {} shape '{}' "
+                                         "(grain {}): it takes polygons only; use pair_style "
+                                         "clump for discs and clumps",
+                                         s.kind == ShapeKind::disc ? "disc" : "clump", s.name,
+                                         g.tag[i]));
+    }
+    mu_override_ = std::any_of(g.mu.begin(), g.mu.end(), [](double m) { return m >= 0.0; });
+    vertex_first_.assign(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i)
+        vertex_first_[i + 1] = vertex_first_[i] + shapes[g.shape[i]].count;
+    vertex_.resize(vertex_first_[n]);
+    normal_.resize(vertex_first_[n]);
+    length_.resize(vertex_first_[n]);
+    bound_.resize(n);
+    match_tol_.resize(n);
+    rotation_.resize(n);
+}
+
+void PolygonShadowPair::refresh_polygons() {
+    const Grains& g = sim_.grains;
+    const Shapes& shapes = sim_.shapes;
+    const std::size_t n = g.count();
+    for (std::size_t i = 0; i < n; ++i) {
+        const ShapeInfo& s = shapes[g.shape[i]];
+        const double c = std::cos(g.theta[i]), sn = std::sin(g.theta[i]), scale = g.size[i];
+        rotation_[i] = {c, sn};
+        bound_[i] = scale * s.bounding_radius;
+        double shortest = 1e300;
+        int v = vertex_first_[i];
+        for (int k = 0; k < s.count; ++k, ++v) {
+            vertex_[v] = g.x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn);
+            normal_[v] = rotate(shapes.edge_normal[s.first + k], c, sn);
+            length_[v] = scale * shapes.edge_length[s.first + k];
+            shortest = std::min(shortest, length_[v]);
+        }
+        match_tol_[i] = 0.05 * shortest;
+    }
+}
+
+template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(double spring_dt) {
+    Grains& g = sim_.grains;
+    const NeighborList& nl = sim_.neighbors;
+    const ContactLaw& law = coeff_.grain;
+    const double damp = 2.0 * law.zeta * std::sqrt(law.kn);
+    const int n = static_cast<int>(g.count());
+    auto& table = sim_.contacts.points;
+    double max_overlap = max_overlap_;
+    ContactLaw point_law = law;
+    ShadowPoint pts[4];
+    Vec2 body[4];
+    double xi[4] = {0.0, 0.0, 0.0, 0.0};
+
+    for (int i = 0; i < n; ++i) {
+        const int vi0 = vertex_first_[i];
+        const PolygonView pi{&vertex_[vi0], &normal_[vi0], &length_[vi0],
+                             vertex_first_[i + 1] - vi0, g.x[i]};
+        for (int p = nl.first[i]; p < nl.first[i + 1]; ++p) {
+            const int j = nl.partner[p];
+            const double reach = bound_[i] + bound_[j] + alert_;
+            if (norm2(g.x[j] - g.x[i]) >= reach * reach) continue;
+            const int vj0 = vertex_first_[j];
+            const PolygonView pj{&vertex_[vj0], &normal_[vj0], &length_[vj0],
+                                 vertex_first_[j + 1] - vj0, g.x[j]};
+            ShadowState& st = state_[p];
+            const int ref_body = st.ref_body, ref_edge = st.ref_edge;
+            const int count = collide(pi, pj, st, alert_, mode_, pts, hysteresis_);
+            if (count == 0) continue;
+            if (ref_body >= 0 && (st.ref_body != ref_body || st.ref_edge != ref_edge))
+                ++reference_switches_;
+            int active = 0;
+            for (int k = 0; k < count; ++k) active += pts[k].h > 0.0 ? 1 : 0;
+            if (active == 0) continue;
+
+            const double meff = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
+            const double gn = damp * std::sqrt(meff);
+            const double rmin = std::min(bound_[i], bound_[j]);
+            if constexpr (Friction) {
+                point_law.mu = pair_mu(g, i, j, law.mu, mu_override_);
+                for (int k = 0; k < count; ++k) body[k] = to_body(pts[k].x, g.x[i], rotation_[i]);
+                springs_created_ += match_springs(history_.previous(p), pts, count, body,
+                                                  std::min(match_tol_[i], match_tol_[j]), xi);
+            }
+            for (int k = 0; k < count; ++k) {
+                const ShadowPoint& q = pts[k];
+                if (!(q.h > 0.0)) continue;
+                const Vec2 vrel = (g.v[j] + cross(g.omega[j], q.x - g.x[j])) -
+                                  (g.v[i] + cross(g.omega[i], q.x - g.x[i]));
+                const ContactForce cf =
+                    contact_force(point_law, q.h, q.n, vrel, gn, xi[k], spring_dt, Friction);
+                if constexpr (Friction) history_.store(p, Spring{q.id, xi[k], body[k]});
+                apply(g, i, j, q.x, cf.fn * q.n + cf.ft * perp(q.n));
+                max_overlap = std::max(max_overlap, q.h / rmin);
+                if (q.fallback || q.h > 0.05 * rmin) ++deep_contacts_;
+                if constexpr (Record)
+                    table.push_back(ContactPoint{i, j, q.id, q.x, q.n, q.h, cf.fn, cf.ft, q.type,
+                                                 static_cast<std::uint8_t>(active), cf.sliding});
+            }
+        }
+    }
+    max_overlap_ = max_overlap;
+}
+
+template <bool Friction, bool Record> void PolygonShadowPair::compute_walls(double spring_dt) {
+    Grains& g = sim_.grains;
+    Box& box = sim_.box;
+    const ContactLaw& law = coeff_.wall;
+    const double damp = 2.0 * law.zeta * std::sqrt(law.kn);
+    const int n = static_cast<int>(g.count());
+    auto& table = sim_.contacts.points;
+    double max_overlap = max_overlap_;
+    ContactLaw point_law = law;
+    ShadowPoint pts[4];
+
+    for (int side = 0; side < 4; ++side) {
+        Wall& wall = box.wall[side];
+        if (!wall.exists) continue;
+        const Vec2 inward = Box::normal(side);
+        const Vec2 wall_point = side < 2 ? Vec2{wall.position, 0.0} : Vec2{0.0, wall.position};
+        const double sign = (side == xlo || side == ylo) ? 1.0 : -1.0;
+        const Vec2 wall_velocity = side < 2 ? Vec2{wall.velocity, 0.0} : Vec2{0.0, wall.velocity};
+        for (int i = 0; i < n; ++i) {
+            const double coord = side < 2 ? g.x[i].x : g.x[i].y;
+            if (sign * (coord - wall.position) >= bound_[i] + alert_) continue;
+            const int v0 = vertex_first_[i];
+            const PolygonView pi{&vertex_[v0], &normal_[v0], &length_[v0],
+                                 vertex_first_[i + 1] - v0, g.x[i]};
+            const int count = collide_wall(pi, wall_point, inward, alert_, pts);
+            int active = 0;
+            for (int k = 0; k < count; ++k) active += pts[k].h > 0.0 ? 1 : 0;
+            if (active == 0) continue;
+            const std::size_t slot = 4 * static_cast<std::size_t>(i) + side;
+            const double gn = damp * std::sqrt(g.mass[i]); // a wall has infinite mass
+            if constexpr (Friction)
+                point_law.mu = mu_override_ && g.mu[i] >= 0 ? std::min(g.mu[i], law.mu) : law.mu;
+            for (int k = 0; k < count; ++k) {
+                const ShadowPoint& q = pts[k];
+                if (!(q.h > 0.0)) continue;
+                double xi = 0.0;
+                if constexpr (Friction) {
+                    bool found = false;
+                    for (const Spring& s : wall_history_.previous(slot))
+                        if (s.feature == q.id) {
+                            xi = s.xi;
+                            found = true;
+                            break;
+                        }
+                    if (!found) ++springs_created_;
+                }
+                const Vec2 vrel = wall_velocity - (g.v[i] + cross(g.omega[i], q.x - g.x[i]));
+                const ContactForce cf =
+                    contact_force(point_law, q.h, q.n, vrel, gn, xi, spring_dt, Friction);
+                if constexpr (Friction) wall_history_.store(slot, Spring{q.id, xi, {}});
+                const Vec2 F = cf.fn * q.n + cf.ft * perp(q.n);
+                g.f[i] -= F;
+                g.torque[i] -= cross(q.x - g.x[i], F);
+                wall.force += cf.fn;
+                wall.shear += cf.ft;
+                wall.stiffness_sum += law.kn;
+                ++wall.contacts;
+                max_overlap = std::max(max_overlap, q.h / bound_[i]);
+                if (q.h > 0.05 * bound_[i]) ++deep_contacts_;
+                if constexpr (Record)
+                    table.push_back(ContactPoint{i, -1 - side, q.id, q.x, q.n, q.h, cf.fn, cf.ft,
+                                                 q.type, static_cast<std::uint8_t>(active),
+                                                 cf.sliding});
+            }
+        }
+    }
+    max_overlap_ = max_overlap;
+}
+
+void PolygonShadowPair::compute() {
+    const NeighborList& nl = sim_.neighbors;
+    const std::size_t n = sim_.grains.count();
+    if (vertex_first_.size() != n + 1) size_buffers(); // grains added or removed mid-run
+    refresh_polygons();
+    // The run's setup recomputes the forces of a step already integrated: the springs keep their
+    // elongation (LAMMPS's shearupdate = 0 in setup), so that splitting a run changes nothing.
+    const bool setup = setup_pending_ && sim_.step == init_step_;
+    setup_pending_ = false;
+    const double spring_dt = setup ? 0.0 : sim_.dt;
+    const bool grain_friction = coeff_.grain.frictional() || mu_override_;
+    const bool wall_friction = coeff_.wall.frictional() || mu_override_;
+
+    if (restore_pending_) restore_saved_state();
+    const std::size_t pairs = nl.pair_count();
+    if (nl.builds != builds_seen_) {
+        // Carry each pair's reference edge (hysteresis) and springs into the new list.
+        state_scratch_.assign(pairs, ShadowState{});
+        for (std::size_t s = 0; s < pairs && s < nl.previous_index.size(); ++s) {
+            const int old = nl.previous_index[s];
+            if (old >= 0 && static_cast<std::size_t>(old) < state_.size())
+                state_scratch_[s] = state_[old];
+        }
+        state_.swap(state_scratch_);
+        if (grain_friction) history_.remap_current(nl.previous_index);
+        builds_seen_ = nl.builds;
+    }
+    if (state_.size() != pairs) state_.assign(pairs, ShadowState{});
+    if (grain_friction)
+        history_.begin_step(pairs);
+    else
+        history_.clear();
+    if (wall_friction)
+        wall_history_.begin_step(4 * n);
+    else
+        wall_history_.clear();
+
+    const bool record = sim_.contacts.record;
+    if (record) {
+        sim_.contacts.points.clear();
+        sim_.contacts.step = sim_.step;
+    }
+    max_overlap_ = 0.0;
+    const long long deep_before = deep_contacts_;
+    // One dispatch per step to the kernels the scene needs.
+    auto run = [&]<bool F, bool R>(bool walls) {
+        walls ? compute_walls<F, R>(spring_dt) : compute_grains<F, R>(spring_dt);
+    };
+    auto kernel = [&](bool friction, bool walls) {
+        if (friction)
+            record ? run.operator()<true, true>(walls) : run.operator()<true, false>(walls);
+        else
+            record ? run.operator()<false, true>(walls) : run.operator()<false, false>(walls);
+    };
+    kernel(grain_friction, false);
+    kernel(wall_friction, true);
+    if (deep_contacts_ > deep_before && !deep_warned_) {
+        deep_warned_ = true;
+        sim_.out.warning(fmt::format("pair polygon/shadow: step {}: an overlap deeper than 5% of "
+                                     "a grain's radius (largest {:.3g}); the stiffness may be too "
+                                     "low for the load",
+                                     sim_.step, max_overlap_));
+    }
+}
+
+void PolygonShadowPair::write_state(BinaryWriter& w) const {
+    const Grains& g = sim_.grains;
+    const NeighborList& nl = sim_.neighbors;
+    w.value(state_magic);
+    if (restore_pending_) {
+        // Read but not applied yet (no compute since read_state): pass it through unchanged.
+        std::uint64_t grain_springs = 0;
+        for (const SavedSpring& s : saved_springs_) grain_springs += s.tag_j >= 0 ? 1 : 0;
+        w.value(grain_springs);
+        for (const SavedSpring& s : saved_springs_)
+            if (s.tag_j >= 0) write_spring(w, s.tag_i, s.tag_j, s.spring);
+        w.value(static_cast<std::uint64_t>(saved_springs_.size()) - grain_springs);
+        for (const SavedSpring& s : saved_springs_)
+            if (s.tag_j < 0) write_spring(w, s.tag_i, s.tag_j, s.spring);
+        w.value(static_cast<std::uint64_t>(saved_states_.size()));
+        for (const SavedState& s : saved_states_) write_shadow_state(w, s.tag_i, s.tag_j, s.state);
+        return;
+    }
+    // Slots are those of the list of the last compute; tags make the saved state independent of
+    // the list the restarted run builds.
+    const int n = static_cast<int>(g.count());
+    const bool list_matches = builds_seen_ == nl.builds && vertex_first_.size() == g.count() + 1;
+    const auto& begin = history_.current_begin();
+    const auto& count = history_.current_count();
+    const auto& cur = history_.current();
+    const bool springs_ok = list_matches && begin.size() == nl.pair_count();
+    w.value(static_cast<std::uint64_t>(springs_ok ? cur.size() : 0));
+    if (springs_ok)
+        for (int i = 0; i < n; ++i)
+            for (int p = nl.first[i]; p < nl.first[i + 1]; ++p)
+                for (std::uint32_t k = begin[p]; k < begin[p] + count[p]; ++k)
+                    write_spring(w, g.tag[i], g.tag[nl.partner[p]], cur[k]);
+    const auto& wbegin = wall_history_.current_begin();
+    const auto& wcount = wall_history_.current_count();
+    const auto& wcur = wall_history_.current();
+    const bool walls_ok = wbegin.size() == 4 * g.count();
+    w.value(static_cast<std::uint64_t>(walls_ok ? wcur.size() : 0));
+    if (walls_ok)
+        for (std::size_t slot = 0; slot < wbegin.size(); ++slot)
+            for (std::uint32_t k = wbegin[slot]; k < wbegin[slot] + wcount[slot]; ++k)
+                write_spring(w, g.tag[slot / 4], -1 - static_cast<int>(slot % 4), wcur[k]);
+    const bool states_ok = list_matches && state_.size() == nl.pair_count();
+    std::uint64_t states = 0;
+    if (states_ok)
+        for (const ShadowState& s : state_) states += (s.ref_body >= 0 || s.sep_body >= 0) ? 1 : 0;
+    w.value(states);
+    if (states > 0)
+        for (int i = 0; i < n; ++i)
+            for (int p = nl.first[i]; p < nl.first[i + 1]; ++p) {
+                const ShadowState& s = state_[p];
+                if (s.ref_body >= 0 || s.sep_body >= 0)
+                    write_shadow_state(w, g.tag[i], g.tag[nl.partner[p]], s);
+            }
+}
+
+void PolygonShadowPair::read_state(BinaryReader& r) {
+    if (r.value<std::uint32_t>() != state_magic)
+        throw InputError("restart data: not the state of pair_style polygon/shadow");
+    saved_springs_.clear();
+    saved_states_.clear();
+    for (int part = 0; part < 2; ++part) {
+        const auto count = r.value<std::uint64_t>();
+        for (std::uint64_t k = 0; k < count; ++k) {
+            SavedSpring s;
+            r.value(s.tag_i);
+            r.value(s.tag_j);
+            r.value(s.spring.feature);
+            r.value(s.spring.xi);
+            r.value(s.spring.body_point.x);
+            r.value(s.spring.body_point.y);
+            if ((part == 0) != (s.tag_j >= 0))
+                throw InputError("restart data of pair_style polygon/shadow is corrupt");
+            saved_springs_.push_back(s);
+        }
+    }
+    const auto states = r.value<std::uint64_t>();
+    for (std::uint64_t k = 0; k < states; ++k) {
+        SavedState s;
+        r.value(s.tag_i);
+        r.value(s.tag_j);
+        r.value(s.state.sep_body);
+        r.value(s.state.ref_body);
+        r.value(s.state.sep_edge);
+        r.value(s.state.ref_edge);
+        saved_states_.push_back(s);
+    }
+    history_.clear();
+    wall_history_.clear();
+    state_.clear();
+    restore_pending_ = true;
+}
+
+void PolygonShadowPair::restore_saved_state() {
+    const Grains& g = sim_.grains;
+    const NeighborList& nl = sim_.neighbors;
+    const std::size_t n = g.count(), pairs = nl.pair_count();
+    int max_tag = 0;
+    for (int t : g.tag) max_tag = std::max(max_tag, t);
+    std::vector<int> row(static_cast<std::size_t>(max_tag) + 1, -1);
+    for (std::size_t i = 0; i < n; ++i)
+        if (g.tag[i] >= 0) row[g.tag[i]] = static_cast<int>(i);
+    auto row_of = [&](int tag) { return tag >= 0 && tag <= max_tag ? row[tag] : -1; };
+    auto slot_of = [&](int i, int j) -> long long {
+        const auto lo = nl.partner.begin() + nl.first[i], hi = nl.partner.begin() + nl.first[i + 1];
+        const auto it = std::lower_bound(lo, hi, j);
+        return it != hi && *it == j ? it - nl.partner.begin() : -1;
+    };
+    // A pair whose rows are now in the other order: the normal (i -> j) and t flip, the feature
+    // pair is read the other way, and the body point moves to the new i's frame.
+    auto swap_spring = [&](Spring s, int old_i, int old_j) {
+        const Vec2 x =
+            g.x[old_i] + rotate(s.body_point, std::cos(g.theta[old_i]), std::sin(g.theta[old_i]));
+        s.feature = swapped_feature_pair(s.feature);
+        s.xi = -s.xi;
+        s.body_point = rotate(x - g.x[old_j], std::cos(g.theta[old_j]), -std::sin(g.theta[old_j]));
+        return s;
+    };
+
+    std::vector<std::pair<std::size_t, Spring>> grain, wall;
+    for (const SavedSpring& saved : saved_springs_) {
+        int i = row_of(saved.tag_i);
+        if (i < 0) continue;
+        if (saved.tag_j < 0) {
+            wall.emplace_back(4 * static_cast<std::size_t>(i) + (-1 - saved.tag_j), saved.spring);
+            continue;
+        }
+        int j = row_of(saved.tag_j);
+        if (j < 0 || i == j) continue;
+        Spring s = saved.spring;
+        if (i > j) {
+            s = swap_spring(s, i, j);
+            std::swap(i, j);
+        }
+        const long long slot = slot_of(i, j);
+        if (slot >= 0) grain.emplace_back(static_cast<std::size_t>(slot), s);
+    }
+    auto install = [](ContactHistory& h, std::vector<std::pair<std::size_t, Spring>>& list,
+                      std::size_t slots) {
+        std::stable_sort(list.begin(), list.end(),
+                         [](const auto& a, const auto& b) { return a.first < b.first; });
+        std::vector<Spring> springs;
+        std::vector<std::uint32_t> begin(slots, 0), count(slots, 0);
+        for (const auto& [slot, s] : list) {
+            if (slot >= slots) continue;
+            if (count[slot] == 0) begin[slot] = static_cast<std::uint32_t>(springs.size());
+            springs.push_back(s);
+            ++count[slot];
+        }
+        h.set_current(std::move(springs), std::move(begin), std::move(count));
+    };
+    install(history_, grain, pairs);
+    install(wall_history_, wall, 4 * n);
+
+    state_.assign(pairs, ShadowState{});
+    for (const SavedState& saved : saved_states_) {
+        int i = row_of(saved.tag_i), j = row_of(saved.tag_j);
+        if (i < 0 || j < 0 || i == j) continue;
+        ShadowState s = saved.state;
+        if (i > j) {
+            std::swap(i, j);
+            if (s.sep_body >= 0) s.sep_body = static_cast<std::int8_t>(1 - s.sep_body);
+            if (s.ref_body >= 0) s.ref_body = static_cast<std::int8_t>(1 - s.ref_body);
+        }
+        const long long slot = slot_of(i, j);
+        if (slot >= 0) state_[static_cast<std::size_t>(slot)] = s;
+    }
+    builds_seen_ = nl.builds;
+    restore_pending_ = false;
+    saved_springs_.clear();
+    saved_states_.clear();
+}
+
+} // namespace granula
+
+GRANULA_PAIR("polygon/shadow", granula::PolygonShadowPair);

@@ -1,0 +1,108 @@
+#pragma once
+// pair_style polygon/shadow: convex polygons with J.J. Moreau's shadow-overlap contacts, adapted
+// to soft (MD) contacts (POLYGON-CONTACT.md; the study's polygon family, MODEL.md).
+//
+// Physics. For each neighbour pair the narrow phase (src/geometry/ShadowOverlap) takes the global
+// minimum of the shadow overlap over the edge normals of both polygons (a separating-axis search),
+// clips the incident edge against the reference edge and returns the ends of the common segment:
+// one point (corner-edge, CE) or two (edge-edge, EE). Each point with overlap h > 0 carries the
+// MODEL.md law on its own:
+//   f_n = max(0, k_n h + g_n dh/dt),  g_n = 2 zeta sqrt(m_eff k_n),  m_eff = m_i m_j/(m_i + m_j)
+//   xi += v_t dt,  f_t = -k_t xi,  |f_t| <= mu f_n   (incremental spring, Coulomb cap)
+// so an EE contact has two springs and two dashpots (its damping ratio is sqrt(2) that of CE).
+// The normal points from i to j (rows, i < j) whatever polygon is the reference, so a reference
+// switch never flips a spring. Springs are keyed by the canonical feature pair (vertex or edge of
+// i, vertex or edge of j); a point whose id changed (edges sliding past each other, exactly
+// aligned corners) takes the nearest unclaimed old spring of its pair within 5% of the shorter
+// edge, by body-frame position in i.
+// normal edge (default, Mode B'): each end is a vertex against an edge, its depth and force are
+//   measured along that edge's normal: the force is -grad(k_n h^2/2), energy is conserved.
+// normal common (Mode A, LMGC90): both ends use the reference edge's normal.
+// Walls are infinite-mass lines: every vertex behind a wall is a point (a flat face gives two).
+//
+// Syntax:  pair_style polygon/shadow
+//          pair_coeff * * kn K [kt K | ktkn R] [mu M] [damping Z] [normal edge|common]
+//                     [alert D] [hysteresis H]
+//          pair_coeff * wall kn K ...
+// Units: kn, kt in N/m (per unit thickness); alert and hysteresis in m.
+//
+// Broad phase: the shared Verlet list over bounding circles centred on the centroids; rotation
+// never moves such a circle, so the list's displacement criterion is exact for rotating polygons.
+#include "api/Style.h"
+#include "contact/ContactHistory.h"
+#include "contact/PairCoefficients.h"
+#include "geometry/ShadowOverlap.h"
+
+#include <vector>
+
+namespace granula {
+
+class PolygonShadowPair : public Pair {
+public:
+    PolygonShadowPair(Simulation& sim, const Args& args);
+    void coeff(const Args& args) override;
+    void init() override;
+    void compute() override;
+    double normal_stiffness() const override { return coeff_.grain.kn; }
+    void reset_history() override;
+    double max_relative_overlap() const override { return max_overlap_; }
+    void write_state(BinaryWriter& w) const override;
+    void read_state(BinaryReader& r) override;
+
+    const PairCoefficients& coefficients() const { return coeff_; }
+    NormalMode normal_mode() const { return mode_; }
+    /// Tangential springs written by the last compute (grain-grain + grain-wall points).
+    std::size_t spring_count() const { return history_.size() + wall_history_.size(); }
+    // Counters since the pair style was created (diagnostics and tests).
+    long long springs_created() const { return springs_created_; } ///< points that began at xi = 0
+    long long reference_switches() const { return reference_switches_; }
+    long long deep_contacts() const { return deep_contacts_; } ///< fallback or h > 0.05 R
+
+private:
+    template <bool Friction, bool Record> void compute_grains(double spring_dt);
+    template <bool Friction, bool Record> void compute_walls(double spring_dt);
+    void size_buffers();
+    void refresh_polygons();
+    void restore_saved_state();
+
+    PairCoefficients coeff_;
+    NormalMode mode_ = NormalMode::vertex_edge;
+    double alert_ = 0.0;
+    double hysteresis_ = -1.0; ///< < 0: the geometry's default (1e-6 x reference edge length)
+
+    ContactHistory history_;         ///< grain-grain springs, one slot per neighbour pair
+    ContactHistory wall_history_;    ///< grain-wall springs, slot = 4 * grain + side
+    std::vector<ShadowState> state_; ///< per neighbour pair: cached axis and reference edge
+    std::vector<ShadowState> state_scratch_;
+    long long builds_seen_ = -1;
+    long long init_step_ = -1;
+    bool setup_pending_ = false;
+    bool mu_override_ = false;
+    double max_overlap_ = 0.0;
+    long long springs_created_ = 0, reference_switches_ = 0, deep_contacts_ = 0;
+    bool deep_warned_ = false;
+
+    // World-frame polygons, refreshed once per step (CSR by grain).
+    std::vector<int> vertex_first_;
+    std::vector<Vec2> vertex_, normal_;
+    std::vector<double> length_;
+    std::vector<double> bound_;     ///< bounding radius of each grain now
+    std::vector<double> match_tol_; ///< position tolerance for spring matching (5% shortest edge)
+    std::vector<Vec2> rotation_;    ///< (cos theta, sin theta) per grain
+
+    // Restart: springs and states keyed by grain tags, turned back into slots at the next compute
+    // (the neighbour list of the restarted run need not be the one that was saved).
+    struct SavedSpring {
+        int tag_i = 0, tag_j = 0; ///< tag_j < 0: wall side -1 - tag_j
+        Spring spring;
+    };
+    struct SavedState {
+        int tag_i = 0, tag_j = 0;
+        ShadowState state;
+    };
+    std::vector<SavedSpring> saved_springs_;
+    std::vector<SavedState> saved_states_;
+    bool restore_pending_ = false;
+};
+
+} // namespace granula
