@@ -262,6 +262,7 @@ TEST(PolygonShadowDegenerate, CornerToCornerImpactIsFiniteAndRepulsive) {
         for (int k = 0; k < 20000 && !separated; ++k) {
             s.step();
             touching += s.sim.contacts.points.empty() ? 0 : 1;
+            EXPECT_EQ(s.poly().spring_count(), 0u); // frictionless: no springs are kept
             for (const auto& p : s.sim.contacts.points) {
                 ASSERT_TRUE(std::isfinite(p.fn) && std::isfinite(p.n.x) && std::isfinite(p.x.y));
                 EXPECT_GT(dot(p.n, g.x[r] - g.x[l]), 0.0); // repulsive: from l towards r
