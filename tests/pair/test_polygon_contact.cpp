@@ -117,10 +117,52 @@ TEST(PolygonShadowEnergy, CollisionErrorShrinksAtSecondOrderForEdgeMode) {
     ASSERT_GE(hits, 25);
     const double order1 = std::log2(worst[0] / worst[1]), order2 = std::log2(worst[1] / worst[2]);
     RecordProperty("worst_4e-4", std::to_string(worst[0]));
+    RecordProperty("worst_2e-4", std::to_string(worst[1]));
     RecordProperty("worst_1e-4", std::to_string(worst[2]));
     EXPECT_GT(order1, 1.6) << worst[0] << " " << worst[1];
     EXPECT_GT(order2, 1.6) << worst[1] << " " << worst[2];
     EXPECT_LT(worst[2], 1e-3);
+}
+
+/// Largest |E(t) - E(0)| / E(0) of a closed box of frictionless, undamped hexagons: kinetic plus
+/// the springs' kn h^2 / 2 (the exact potential of the edge mode, walls included).
+double box_energy_error(double dt, double duration) {
+    PolygonScene s("kn 1e5 mu 0 damping 0 normal edge");
+    s.box(0, 12, 0, 12);
+    const int shape = s.hexagon_shape(0.3);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> angle(0.0, 2 * pi), unit(-1.0, 1.0);
+    for (int a = 0; a < 5; ++a)
+        for (int b = 0; b < 5; ++b)
+            s.grain(shape, {1.3 + 2.35 * a, 1.3 + 2.35 * b}, 1.0, angle(rng), 1.0,
+                    {unit(rng), unit(rng)}, unit(rng));
+    s.integrator("verlet");
+    s.record_contacts();
+    s.dt(dt);
+    s.setup();
+    auto energy = [&] {
+        double e = s.sim.kinetic_energy();
+        for (const auto& p : s.sim.contacts.points) e += 0.5 * 1e5 * p.overlap * p.overlap;
+        return e;
+    };
+    const double e0 = energy();
+    double worst = 0.0;
+    const long long steps = static_cast<long long>(duration / dt);
+    for (long long k = 0; k < steps; ++k) {
+        s.step();
+        worst = std::max(worst, std::abs(energy() - e0) / e0);
+    }
+    return worst;
+}
+
+// T4b: many collisions (grain-grain and grain-wall) in a closed box: the energy error does not
+// accumulate and shrinks at second order with dt.
+TEST(PolygonShadowEnergy, ClosedBoxKeepsItsEnergy) {
+    const double coarse = box_energy_error(2e-4, 2.0), fine = box_energy_error(1e-4, 2.0);
+    RecordProperty("error_2e-4", std::to_string(coarse));
+    RecordProperty("error_1e-4", std::to_string(fine));
+    EXPECT_LT(fine, 2e-3);
+    EXPECT_GT(coarse / fine, 3.0) << coarse << " " << fine;
 }
 
 // T9: exchanging the rows of i and j, or moving the whole pair rigidly, transforms the forces
