@@ -1,0 +1,83 @@
+#pragma once
+// compute ID group s2
+// compute_modify ID reference            (re-takes the reference state now)
+//
+// The shear-localisation indicator S2 of the study (MODEL.md "Observables"; Szarf et al. 2011,
+// after Combe & Richefeu): the grain centres of the group are triangulated (Delaunay, VTK's
+// vtkDelaunay2D) in a reference state; each triangle T gets the displacement gradient
+// G = [du1 du2] [dX1 dX2]^-1 of its corners between the reference and the current state (dX: its
+// reference edges from corner 0, du: the displacement differences), its small-strain tensor
+// eps = (G + G^T) / 2 with principal values eps_I >= eps_II, and its deviatoric invariant
+//     I_d = eps_I - eps_II = sqrt((eps_xx - eps_yy)^2 + 4 eps_xy^2).
+// Then, over the Nt triangles,
+//     S2 = (1/Nt) (sum I_d)^2 / sum I_d^2,
+// which is 1 for a homogeneous strain and f when I_d is uniform on a fraction f of the triangles
+// and 0 elsewhere. S2 = 0 when no triangle is strained.
+//
+// The reference is the state when the compute is created (or, when the group is empty then, the
+// first run's setup), kept by grain TAG so it survives the re-sorting of rows; compute_modify
+// ID reference takes a new one. Triangles of zero reference area (collinear centres) are dropped.
+//
+// Output: scalar S2; vector [1] S2  [2] Nt  [3] mean I_d. Per triangle (dumps): triangles(),
+// deviatoric_strain(), reference_positions(), current_positions(). Dimensionless.
+// Cost: the triangulation once per reference (O(N log N)); each evaluation O(N).
+#include "api/Style.h"
+#include "core/Vec2.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace granula {
+
+class S2Compute : public Compute {
+public:
+    S2Compute(Simulation& sim, const std::string& id, const std::string& group, const Args& args);
+    void init() override;
+    bool has_scalar() const override { return true; }
+    std::size_t vector_size() const override { return 3; }
+    void modify(const Args& args) override;
+
+    /// Takes the current positions of the group's grains as the reference and triangulates them.
+    void take_reference();
+
+    /// Corners of each triangle as REFERENCE ROWS: indices into reference_positions() (and
+    /// current_positions()); the grains are those of the group at the reference, in the row
+    /// order the grains had then.
+    const std::vector<std::array<int, 3>>& triangles() const { return triangles_; }
+    /// I_d per triangle for the current step (computed on demand, cached per step).
+    const std::vector<double>& deviatoric_strain();
+    /// Grain centres at the reference, one per reference row.
+    const std::vector<Vec2>& reference_positions() const { return reference_; }
+    /// Grain centres now, one per reference row (same indexing as reference_positions()).
+    const std::vector<Vec2>& current_positions();
+    /// Tags of the reference rows.
+    const std::vector<int>& reference_tags() const { return tags_; }
+
+    /// S2 of a list of per-triangle I_d (0 when all are zero).
+    static double s2_index(const std::vector<double>& deviatoric);
+
+    void write_state(BinaryWriter& out) const override;
+    void read_state(BinaryReader& in) override;
+
+protected:
+    double compute_scalar() override;
+    void compute_vector(std::vector<double>& out) override;
+
+private:
+    void update();
+    void triangulate();
+    std::uint32_t bit_ = 1;
+    bool have_reference_ = false;
+    std::vector<int> tags_;
+    std::vector<Vec2> reference_, current_;
+    std::vector<std::array<int, 3>> triangles_;
+    /// Per triangle: inverse of the reference edge matrix [dX1 dX2], row-major.
+    std::vector<std::array<double, 4>> inverse_;
+    std::vector<double> deviatoric_;
+    std::vector<int> row_of_tag_;
+    long long computed_ = -1;
+    double s2_ = 0.0, mean_ = 0.0;
+};
+
+} // namespace granula
