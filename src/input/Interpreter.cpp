@@ -136,13 +136,15 @@ void Interpreter::execute(const std::string& line, bool echo_line) {
     fn(*this, args);
 }
 
-std::string Interpreter::substitute(const std::string& str, bool echo) {
-    std::string out;
-    out.reserve(str.size());
+std::string Interpreter::substitute(const std::string& text, bool echo) {
+    // As LAMMPS 29Sep2021's Input::substitute(): the value replaces the reference and the scan
+    // goes on after it, so a value holding "$y" or a quote is copied as it is (lmp 2021 prints
+    // "c=$x" for: variable c index "$x" / print "c=$c").
+    std::string str = text;
     QuoteTracker quotes;
-    const std::size_t n = str.size();
     std::size_t i = 0;
-    while (i < n) {
+    while (i < str.size()) {
+        const std::size_t n = str.size();
         if (str[i] == '$' && !quotes.inside()) {
             std::string name;
             std::optional<std::string> value;
@@ -191,22 +193,19 @@ std::string Interpreter::substitute(const std::string& str, bool echo) {
             if (!value)
                 throw InputError("Substitution for illegal variable '" + name + "'" +
                                  (variables_.has(name) ? "" : ": no such variable"));
-            out += *value;
-            if (out.size() + (n - beyond) > max_line_length)
+            if (i + value->size() + (n - beyond) > max_line_length)
                 throw InputError("Input line longer than 64 MB after variable substitution");
+            str.replace(i, beyond - i, *value);
             if (echo && !label_active_) {
-                const std::string progress = out + str.substr(beyond) + "\n";
-                if (echo_screen) out_.screen(progress);
-                if (echo_log) out_.log(progress);
+                if (echo_screen) out_.screen(str + "\n");
+                if (echo_log) out_.log(str + "\n");
             }
-            i = beyond;
+            i += value->size();
             continue;
         }
-        const std::size_t k = quotes.step(str, i);
-        out.append(str, i, k);
-        i += k;
+        i += quotes.step(str, i);
     }
-    return out;
+    return str;
 }
 
 void Interpreter::jump(const std::string& target, const std::string* label) {

@@ -18,6 +18,14 @@ namespace granula {
 namespace {
 
 void variable_command(Interpreter& in, const Args& args) {
+    // LAMMPS substitutes the text of a string-style variable when it is defined, quoted or not
+    // (lmp 2021: variable q string "q$x" keeps q5 after x changes); the other styles keep it.
+    if (args.size() == 3 && args[1] == "string" && args[2].find('$') != std::string::npos) {
+        Args substituted = args;
+        substituted[2] = in.substitute(args[2], true);
+        in.variables().command(substituted);
+        return;
+    }
     in.variables().command(args);
 }
 
