@@ -1,37 +1,46 @@
 #pragma once
-// dump vtk: snapshots that ParaView opens as they are (VTK XML, written with VTK's own writers).
+// dump vtk: snapshots that ParaView opens as they are (VTK XML PolyData written with VTK's own
+// writer, zlib-compressed appended binary).
 //
-// Syntax:  dump ID group vtk N file.*.vtm [keyword value ...]
+// Syntax:  dump ID group vtk N file.*.vtp [keyword value ...]
 //          dump_modify ID keyword value ...   (keywords below, also accepted after the file name)
 //
-// Each dump step writes one multiblock file (`*` replaced by the step, zero-padded to `pad`
-// digits) whose blocks are VTK XML PolyData files in a directory of the same name:
-//   file.000100.vtm                 blocks, by name: grains, contacts, walls, strain
-//   file.000100/grains.vtp          one polygon cell per grain: its true outline
-//   file.000100/contacts.vtp        one line cell per contact point, between the grain centres
-//   file.000100/walls.vtp           one line cell per wall
-//   file.000100/strain.vtp          Delaunay triangles of an s2 compute, with I_d per triangle
-// and a collection file.pvd (the file name without `*` and the separator before it) listing
-// every snapshot with its simulated time, so ParaView plays the series in real time. Every file,
-// the collection included, is written under a temporary name and renamed when complete: a run
-// killed at any moment leaves only complete files and a valid series.
+// One file per block and per dump step (`*` = the step, zero-padded to `pad` digits), and one
+// collection (.pvd) per block listing every snapshot with its simulated time:
+//   file_grains.000100.vtp     one polygon cell per grain: its true outline
+//   file_contacts.000100.vtp   one line cell per contact point, between the grain centres
+//   file_walls.000100.vtp      one line cell per wall
+//   file_strain.000100.vtp     the Delaunay triangles of an s2 compute, I_d per triangle
+//   file_grains.pvd, file_contacts.pvd, file_walls.pvd, file_strain.pvd
+// (`file` is the pattern before `*`, without the separator in front of `*`). Separate series and
+// not a multiblock: in ParaView each block is then its own pipeline source, coloured on its own
+// and filtered directly (Tube on contacts, no Extract Block), and a user can load just the
+// grains of a long run. Every file, each collection included, is written under a temporary name
+// and renamed when complete: a run killed at any moment leaves only complete files and valid
+// series.
 //
 // Outlines: polygons exactly; discs and clumps as the boundary of the union of their member
-// discs (arcs of each disc not covered by the others), cut into chords of at most 2 pi/segments
-// with vertices on the circles. A disc of radius r drawn with n chords has the area
-// (n/2) r^2 sin(2 pi/n): relative error 1 - sin(x)/x ~ x^2/6 with x = 2 pi/n (0.64% at n = 32).
+// discs (arcs not covered by the other members), cut into chords of at most 2 pi/segments with
+// vertices on the circles, so the outline is inscribed in the grain and loses exactly the
+// circular segments r^2 (d - sin d)/2 of its chords of angle d: a disc drawn with n chords has
+// the area (n/2) r^2 sin(2 pi/n), relative error 1 - sin(x)/x ~ x^2/6 with x = 2 pi/n (0.64% at
+// n = 32). A shape whose outline has several loops (a hole, separate members) is still one cell:
+// the loops are joined by zero-width bridges, so the shoelace area of the cell stays exact.
 //
 // Keywords (dump_modify):
 //   segments N          chords per full circle for discs and clumps (default 32, at least 3)
 //   precision P         float32 (default) or float64 for points and real-valued data
-//   compression C       zlib (= on, default), lz4, off (= none)
+//   compression C       on (= zlib, default), lz4, off (= none)
 //   level L             compression level 1-9 (default 1: fastest)
 //   pad N               digits of the step number in file names (default 0: no padding)
-//   fields F ...        blocks to write, among grains contacts walls strain
-//                       (default: grains contacts walls, plus strain when s2 is set)
-//   rattlers c_ID|none  add the rattler flag of a coordination compute to the grains
-//   s2 c_ID|none        add the strain block from an s2 compute
+//   fields B ...        blocks to write, among grains contacts walls strain (default: grains
+//                       contacts walls, and strain once an s2 compute is named)
+//   s2 c_ID|none        the s2 compute whose triangles and I_d make the strain block
+//   rattlers c_ID|none  rattler flag of a coordination compute on the grains (default: the
+//                       first coordination compute of the deck, when there is one)
 //   point_velocity yes|no   rigid-body velocity at each outline vertex (default no)
+//   reference now       rotation is measured from the orientations of the next snapshot
+//                       (default: from the first snapshot)
 //   every N             as the dump command's N
 // Units: those of the simulation (SI per unit thickness): forces N/m, stresses N/m.
 #include "api/Style.h"
@@ -43,13 +52,15 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
-#include <memory>
 #include <string>
 #include <vector>
 
 class vtkPolyData;
 
 namespace granula {
+
+class CoordinationCompute;
+class S2Compute;
 
 class VtkDump : public Dump {
 public:
@@ -65,42 +76,48 @@ public:
     void write() override;
     void modify(const Args& args) override;
 
-    /// The snapshot file of a step and the collection (for tests and tools).
-    std::filesystem::path file_for_step(long long step) const;
-    const PvdCollection& collection() const { return pvd_; }
+    /// The snapshot file of a block at a step, and the block's collection (tests and tools).
+    std::filesystem::path file_for_step(Block b, long long step) const;
+    const PvdCollection& collection(Block b) const { return pvd_[b]; }
     bool writes(Block b) const { return fields_[b]; }
 
-    // The blocks as VTK data, built from the current state (public for tests).
+    /// A block as VTK data, built from the current state (public for tests).
     vtkSmartPointer<vtkPolyData> build(Block b);
 
 private:
-    template <class Real> void fill_grains(vtkPolyData& out);
-    template <class Real> void fill_contacts(vtkPolyData& out);
-    template <class Real> void fill_walls(vtkPolyData& out);
-    template <class Real> void fill_strain(vtkPolyData& out);
+    template <class Real> vtkSmartPointer<vtkPolyData> grains_data();
+    template <class Real> vtkSmartPointer<vtkPolyData> contacts_data();
+    template <class Real> vtkSmartPointer<vtkPolyData> walls_data();
+    template <class Real> vtkSmartPointer<vtkPolyData> strain_data();
     void add_time(vtkPolyData& out) const;
-    void write_piece(vtkPolyData& data, const std::filesystem::path& path);
-    const std::vector<std::vector<Vec2>>& outline(int shape);
+    void write_piece(vtkPolyData& data, const std::filesystem::path& path) const;
+    /// Outline of a shape row at unit scale in the body frame, loops already bridged into one.
+    const std::vector<Vec2>& outline(int shape);
     bool contacts_current() const;
+    void parse_keywords(const Args& args, std::size_t first);
 
-    std::string pattern_; ///< file name with `*`
-    PvdCollection pvd_;
+    std::string prefix_, suffix_; ///< the file pattern around `*`, separator kept in prefix_
+    std::string base_;            ///< prefix_ without its trailing separator
+    std::vector<PvdCollection> pvd_;
+    std::uint32_t groupbit_ = 1;
     int segments_ = 32;
     int pad_ = 0;
     bool float64_ = false;
     int compressor_ = 1; ///< 0 none, 1 zlib, 2 lz4
     int level_ = 1;
     bool point_velocity_ = false;
+    bool reset_reference_ = false;
     std::array<bool, block_count> fields_{true, true, true, false};
-    bool fields_set_ = false;
-    std::string rattler_id_, s2_id_;
+    bool fields_set_ = false; ///< `fields` given: naming s2 does not add the strain block
+    std::string s2_id_;       ///< empty: no strain block
+    S2Compute* s2_ = nullptr;
+    std::string rattler_id_;    ///< empty: the first coordination compute, if any
+    bool rattlers_off_ = false; ///< rattlers none
+    CoordinationCompute* rattlers_ = nullptr;
 
-    std::vector<double> reference_theta_; ///< by tag; NaN until the grain is first seen
-    std::vector<std::vector<std::vector<Vec2>>> outlines_; ///< by shape row
-    std::vector<bool> outline_ready_;
-    std::vector<std::uint32_t> scratch_;
-    struct VtkState;
-    std::unique_ptr<VtkState> vtk_;
+    std::vector<double> reference_theta_;     ///< by tag; NaN until the grain is first seen
+    std::vector<std::vector<Vec2>> outlines_; ///< by shape row
+    std::vector<int> outline_segments_;       ///< segments each outline was made with (0: none)
 };
 
 } // namespace granula

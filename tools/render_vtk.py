@@ -1,0 +1,202 @@
+#!/usr/bin/python3
+"""Render one snapshot of `dump vtk` to a PNG, offscreen, with VTK's Python (python3-vtk9).
+
+    tools/render_vtk.py dumps/run_grains.5000.vtp -o sample.png --field rotation
+    tools/render_vtk.py dumps/run_grains.pvd --step last --contacts -o chains.png
+
+The grains file (a .vtp, or a .pvd collection with --step) is coloured by a cell field; the
+contacts and walls files of the same snapshot are found by name (run_grains.* -> run_contacts.*,
+run_walls.*). With --contacts, every contact is a tube whose radius grows with its normal force
+(the point array fn that the dump writes at both ends of each line), i.e. the force chains.
+"""
+import argparse
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+import vtk
+from vtk.util import numpy_support
+
+
+def snapshot_file(path, step):
+    """The .vtp of a .pvd entry ('last', 'first' or a step index), or the path itself."""
+    if not path.endswith(".pvd"):
+        return path
+    entries = ET.parse(path).getroot().find("Collection").findall("DataSet")
+    if not entries:
+        sys.exit(f"render_vtk: {path} lists no snapshot")
+    index = {"last": -1, "first": 0}.get(step)
+    if index is None:
+        index = int(step)
+    return os.path.join(os.path.dirname(path), entries[index].get("file"))
+
+
+def sibling(grains_file, block):
+    """The file of another block of the same snapshot (run_grains.100.vtp -> run_contacts...)."""
+    head, name = os.path.split(grains_file)
+    if "grains" not in name:
+        return None
+    other = os.path.join(head, name.replace("grains", block, 1))
+    return other if os.path.exists(other) else None
+
+
+def read(path):
+    reader = vtk.vtkXMLPolyDataReader()
+    reader.SetFileName(path)
+    reader.Update()
+    if reader.GetErrorCode() != 0:
+        sys.exit(f"render_vtk: cannot read {path}")
+    return reader.GetOutput()
+
+
+def lookup_table(lo, hi, cool_to_warm=True):
+    lut = vtk.vtkLookupTable()
+    lut.SetTableRange(lo, hi)
+    if cool_to_warm:
+        lut.SetHueRange(0.667, 0.0)
+    lut.Build()
+    return lut
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("grains", help="grains .vtp of a snapshot, or the grains .pvd")
+    parser.add_argument("-o", "--output", required=True, help="PNG to write")
+    parser.add_argument("--field", default="rotation",
+                        help="cell field of the grains to colour by (default rotation)")
+    parser.add_argument("--component", type=int, default=-1,
+                        help="component of a vector field (default: its magnitude)")
+    parser.add_argument("--step", default="last", help="with a .pvd: first, last or an index")
+    parser.add_argument("--contacts", action="store_true",
+                        help="draw the contacts as tubes sized and coloured by fn")
+    parser.add_argument("--tube", type=float, default=0.25,
+                        help="tube radius at the largest fn, in units of the mean grain size")
+    parser.add_argument("--size", type=int, nargs=2, default=[1200, 1200], metavar=("W", "H"))
+    args = parser.parse_args()
+
+    grains_file = snapshot_file(args.grains, args.step)
+    grains = read(grains_file)
+    renderer = vtk.vtkRenderer()
+    renderer.SetBackground(1, 1, 1)
+
+    array = grains.GetCellData().GetArray(args.field)
+    if array is None:
+        names = [grains.GetCellData().GetArrayName(k)
+                 for k in range(grains.GetCellData().GetNumberOfArrays())]
+        sys.exit(f"render_vtk: no cell field '{args.field}' in {grains_file}; fields: "
+                 + " ".join(names))
+    lo, hi = array.GetRange(args.component)
+    if hi <= lo:
+        hi = lo + 1.0
+    grain_mapper = vtk.vtkPolyDataMapper()
+    grain_mapper.SetInputData(grains)
+    grain_mapper.SetScalarModeToUseCellFieldData()
+    grain_mapper.SelectColorArray(args.field)
+    if array.GetNumberOfComponents() > 1:
+        if args.component >= 0:
+            grain_mapper.GetLookupTable().SetVectorModeToComponent()
+            grain_mapper.GetLookupTable().SetVectorComponent(args.component)
+        else:
+            grain_mapper.GetLookupTable().SetVectorModeToMagnitude()
+    grain_mapper.SetLookupTable(lookup_table(lo, hi, cool_to_warm=not args.contacts))
+    grain_mapper.SetScalarRange(lo, hi)
+    grain_mapper.ScalarVisibilityOn()
+    grain_actor = vtk.vtkActor()
+    grain_actor.SetMapper(grain_mapper)
+    if args.contacts:
+        grain_actor.GetProperty().SetOpacity(0.35)  # let the chains show through
+    renderer.AddActor(grain_actor)
+
+    # Outline of every grain, thin and dark, so that touching grains stay distinct.
+    edges = vtk.vtkExtractEdges()
+    edges.SetInputData(grains)
+    edge_mapper = vtk.vtkPolyDataMapper()
+    edge_mapper.SetInputConnection(edges.GetOutputPort())
+    edge_mapper.ScalarVisibilityOff()
+    edge_actor = vtk.vtkActor()
+    edge_actor.SetMapper(edge_mapper)
+    edge_actor.GetProperty().SetColor(0.2, 0.2, 0.2)
+    renderer.AddActor(edge_actor)
+
+    size_array = grains.GetCellData().GetArray("size")
+    mean_size = 1.0
+    if size_array is not None and size_array.GetNumberOfTuples() > 0:
+        mean_size = float(numpy_support.vtk_to_numpy(size_array).mean())
+
+    contacts_file = sibling(grains_file, "contacts") if args.contacts else None
+    if args.contacts and contacts_file is None:
+        sys.exit(f"render_vtk: no contacts file beside {grains_file}")
+    if contacts_file:
+        contacts = read(contacts_file)
+        if contacts.GetNumberOfCells() > 0:
+            fn_lo, fn_hi = contacts.GetPointData().GetArray("fn").GetRange()
+            fn_hi = max(fn_hi, 1e-300)
+            contacts.GetPointData().SetActiveScalars("fn")
+            tubes = vtk.vtkTubeFilter()
+            tubes.SetInputData(contacts)
+            tubes.SetVaryRadiusToVaryRadiusByAbsoluteScalar()
+            # Radius = fn * factor: the strongest contact gets `tube` mean sizes.
+            tubes.SetRadius(args.tube * mean_size / fn_hi)
+            tubes.SetNumberOfSides(8)
+            tubes.CappingOn()
+            tube_mapper = vtk.vtkPolyDataMapper()
+            tube_mapper.SetInputConnection(tubes.GetOutputPort())
+            tube_mapper.SetScalarModeToUsePointFieldData()
+            tube_mapper.SelectColorArray("fn")
+            tube_mapper.SetLookupTable(lookup_table(0.0, fn_hi))
+            tube_mapper.SetScalarRange(0.0, fn_hi)
+            tube_actor = vtk.vtkActor()
+            tube_actor.SetMapper(tube_mapper)
+            renderer.AddActor(tube_actor)
+            bar = vtk.vtkScalarBarActor()
+            bar.SetLookupTable(tube_mapper.GetLookupTable())
+            bar.SetTitle("fn")
+            bar.SetNumberOfLabels(4)
+            bar.GetTitleTextProperty().SetColor(0, 0, 0)
+            bar.GetLabelTextProperty().SetColor(0, 0, 0)
+            renderer.AddActor2D(bar)
+
+    walls_file = sibling(grains_file, "walls")
+    if walls_file:
+        wall_actor = vtk.vtkActor()
+        wall_mapper = vtk.vtkPolyDataMapper()
+        wall_mapper.SetInputData(read(walls_file))
+        wall_mapper.ScalarVisibilityOff()
+        wall_actor.SetMapper(wall_mapper)
+        wall_actor.GetProperty().SetColor(0, 0, 0)
+        wall_actor.GetProperty().SetLineWidth(3)
+        renderer.AddActor(wall_actor)
+
+    if not args.contacts:
+        bar = vtk.vtkScalarBarActor()
+        bar.SetLookupTable(grain_mapper.GetLookupTable())
+        bar.SetTitle(args.field)
+        bar.SetNumberOfLabels(4)
+        bar.GetTitleTextProperty().SetColor(0, 0, 0)
+        bar.GetLabelTextProperty().SetColor(0, 0, 0)
+        renderer.AddActor2D(bar)
+
+    window = vtk.vtkRenderWindow()
+    window.SetOffScreenRendering(1)
+    window.SetSize(*args.size)
+    window.AddRenderer(renderer)
+    renderer.ResetCamera()
+    renderer.GetActiveCamera().Zoom(1.15)
+    window.Render()
+    shot = vtk.vtkWindowToImageFilter()
+    shot.SetInput(window)
+    shot.ReadFrontBufferOff()
+    shot.Update()
+    writer = vtk.vtkPNGWriter()
+    # Atomic, as every output of Granula: the PNG appears only when complete.
+    tmp = os.path.join(os.path.dirname(os.path.abspath(args.output)),
+                       "." + os.path.basename(args.output) + ".tmp")
+    writer.SetFileName(tmp)
+    writer.SetInputConnection(shot.GetOutputPort())
+    writer.Write()
+    os.replace(tmp, args.output)
+    print(f"render_vtk: wrote {args.output} ({grains.GetNumberOfCells()} grains)")
+
+
+if __name__ == "__main__":
+    main()
