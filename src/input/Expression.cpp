@@ -329,7 +329,7 @@ private:
 
     double current_step() {
         if (!ctx_) return 0.0;
-        return ctx_->keyword("step").value_or(0.0);
+        return ctx_->current_step();
     }
 
     double function(const std::string& name) {

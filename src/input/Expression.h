@@ -30,6 +30,8 @@ public:
     virtual double reference(char kind, const std::string& id, int index) = 0;
     /// A thermo keyword's value now, or nullopt when there is no such keyword.
     virtual std::optional<double> keyword(const std::string& name) = 0;
+    /// The step stagger(), logfreq() and stride() work from (allowed before a box exists).
+    virtual double current_step() { return keyword("step").value_or(0.0); }
 };
 
 /// Evaluates an equal-style formula. `context` may be null (then c_, f_ and thermo keywords are

@@ -254,7 +254,17 @@ double Interpreter::reference(char kind, const std::string& id, int index) {
 }
 
 std::optional<double> Interpreter::keyword(const std::string& name) {
-    return sim_->keyword(name);
+    // lmp 2021: print $(step) before create_box is "Variable evaluation before simulation box is
+    // defined"; a known keyword is refused the same way here, an unknown one stays unknown.
+    std::optional<double> value = sim_->keyword(name);
+    if (value && !sim_->box.defined)
+        throw InputError("Variable evaluation before simulation box is defined: thermo keyword '" +
+                         name + "' needs create_box (or read_restart) first");
+    return value;
+}
+
+double Interpreter::current_step() {
+    return static_cast<double>(sim_->step);
 }
 
 } // namespace granula

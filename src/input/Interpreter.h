@@ -90,6 +90,7 @@ private:
     void execute(const std::string& line, bool echo_line);
     double reference(char kind, const std::string& id, int index) override;
     std::optional<double> keyword(const std::string& name) override;
+    double current_step() override;
 
     Output& out_;
     std::unique_ptr<Simulation> sim_;

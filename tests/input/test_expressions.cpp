@@ -60,11 +60,32 @@ TEST(Expressions, TernaryIsAGranulaExtension) {
 
 TEST(Expressions, StaggerLogfreqStrideAtStepZero) {
     DeckRunner r;
-    // lmp 2021 before any run (step 0): "100 10 1000 1000"... worked by hand from LAMMPS's
-    // definitions: stagger(100,10) at step 0 -> 10; logfreq(10,2,10) at 0 < 10 -> 10;
-    // stride(1000,2000,100) at 0 < 1000 -> 1000.
+    // lmp 2021 before any box or run (step 0): "10 10 1000" (stagger(100,10) -> 10;
+    // logfreq(10,2,10) -> 10 since 0 < 10; stride(1000,2000,100) -> 1000 since 0 < 1000)
     EXPECT_EQ(r.run("print \"$(stagger(100,10)) $(logfreq(10,2,10)) $(stride(1000,2000,100))\"\n"),
               "10 10 1000\n");
+}
+
+TEST(Expressions, ThermoKeywordsNeedABox) {
+    DeckRunner r;
+    // lmp 2021: "ERROR: Variable evaluation before simulation box is defined"
+    EXPECT_NE(r.error("print \"$(step)\"\n").find("Variable evaluation before simulation box"),
+              std::string::npos);
+    EXPECT_NE(r.error("variable a equal ke\nprint $a\n").find("deck:2: Variable evaluation before"),
+              std::string::npos);
+    const std::string after = r.run("region box block 0 1 0 1\ncreate_box box\n"
+                                    "print \"s=$(step) t=$(time)\"\n");
+    EXPECT_NE(after.find("s=0 t=0\n"), std::string::npos) << after;
+}
+
+TEST(Expressions, RandomAndNormalDrawLammpsNumbers) {
+    DeckRunner r;
+    // lmp 2021, same seeds: LAMMPS's Marsaglia generator, one generator for the whole deck
+    // created by the first call's seed
+    EXPECT_EQ(r.run("print \"$(random(0,1,12345)) $(random(0,1,12345)) $(normal(0,1,777)) "
+                    "$(random(-5,5,1))\"\n"),
+              "0.86995309591293334961 0.010425925254821777344 -0.22060725448637513724 "
+              "1.4424842596054077148\n");
 }
 
 TEST(Expressions, Errors) {
