@@ -10,6 +10,7 @@
 #include "input/Interpreter.h"
 #include "input/Lexer.h"
 #include "output/Output.h"
+#include "restart/Signals.h"
 
 #include <chrono>
 #include <cstdio>
@@ -188,6 +189,7 @@ int main(int argc, char** argv) {
     try {
         out.both(std::string("Granula (") + GRANULA_VERSION + ")\n");
         Interpreter interp(out);
+        signals::install_stop_handlers(); // SIGINT/SIGTERM: restart file, then exit 1
         if (!options.echo.empty()) {
             interp.echo_screen = options.echo == "screen" || options.echo == "both";
             interp.echo_log = options.echo == "log" || options.echo == "both";

@@ -42,6 +42,12 @@ public:
     virtual void write_state(BinaryWriter&) const {}
     virtual void read_state(BinaryReader&) {}
 
+    /// How the style was made (set by GRANULA_PAIR) and every pair_coeff line since: a restart
+    /// file recreates the pair from them (src/restart).
+    std::string style_name;
+    Args style_args;
+    std::vector<Args> coeff_lines;
+
 protected:
     Simulation& sim_;
 };
@@ -93,6 +99,9 @@ public:
     const std::string& id() const { return id_; }
     const std::string& group() const { return group_; }
     int nevery = 1; ///< end_of_step runs on steps divisible by nevery
+    /// How the fix was made (set by GRANULA_FIX): a restart file recreates it from them.
+    std::string style_name;
+    Args style_args;
 
 protected:
     void request_halt() { halt_ = true; }
@@ -128,6 +137,9 @@ public:
 
     const std::string& id() const { return id_; }
     const std::string& group() const { return group_; }
+    /// How the compute was made (set by GRANULA_COMPUTE): a restart file recreates it from them.
+    std::string style_name;
+    Args style_args;
 
 protected:
     virtual double compute_scalar() { return 0.0; }
@@ -183,7 +195,12 @@ using DumpRegistry = Registry<DumpFactory>;
         ::granula::PairRegistry::instance().add(                                                   \
             name,                                                                                  \
             [](::granula::Simulation& s, const ::granula::Args& a)                                 \
-                -> std::unique_ptr<::granula::Pair> { return std::make_unique<Type>(s, a); },      \
+                -> std::unique_ptr<::granula::Pair> {                                              \
+                auto style = std::make_unique<Type>(s, a);                                         \
+                style->style_name = name;                                                          \
+                style->style_args = a;                                                             \
+                return style;                                                                      \
+            },                                                                                     \
             __FILE__)
 
 #define GRANULA_STYLE_(Reg, Base, name, Type)                                                      \
@@ -195,7 +212,20 @@ using DumpRegistry = Registry<DumpFactory>;
                 return std::make_unique<Type>(s, id, group, a);                                    \
             },                                                                                     \
             __FILE__)
+// Fixes and computes also remember their style and arguments (restart files recreate them).
+#define GRANULA_NAMED_STYLE_(Reg, Base, name, Type)                                                \
+    static const bool GRANULA_CONCAT(granula_style_registered_, __LINE__) =                        \
+        ::granula::Reg::instance().add(                                                            \
+            name,                                                                                  \
+            [](::granula::Simulation& s, const std::string& id, const std::string& group,          \
+               const ::granula::Args& a) -> std::unique_ptr<::granula::Base> {                     \
+                auto style = std::make_unique<Type>(s, id, group, a);                              \
+                style->style_name = name;                                                          \
+                style->style_args = a;                                                             \
+                return style;                                                                      \
+            },                                                                                     \
+            __FILE__)
 
-#define GRANULA_FIX(name, Type) GRANULA_STYLE_(FixRegistry, Fix, name, Type)
-#define GRANULA_COMPUTE(name, Type) GRANULA_STYLE_(ComputeRegistry, Compute, name, Type)
+#define GRANULA_FIX(name, Type) GRANULA_NAMED_STYLE_(FixRegistry, Fix, name, Type)
+#define GRANULA_COMPUTE(name, Type) GRANULA_NAMED_STYLE_(ComputeRegistry, Compute, name, Type)
 #define GRANULA_DUMP(name, Type) GRANULA_STYLE_(DumpRegistry, Dump, name, Type)

@@ -1,6 +1,8 @@
 #include "run/Simulation.h"
 
 #include "core/Error.h"
+#include "restart/Restart.h"
+#include "restart/Signals.h"
 
 #include <algorithm>
 #include <cmath>
@@ -170,6 +172,16 @@ void Simulation::init() {
 }
 
 void Simulation::setup() {
+    // After read_restart, the saved forces are those of the step the uninterrupted run would
+    // continue from; recomputing them (other velocities in the damping, Gear's corrected
+    // positions) would change the run. Reused only when the deck changed nothing that matters.
+    bool resume = false;
+    if (resume_fingerprint) {
+        resume = *resume_fingerprint == restart::dynamics_fingerprint(*this);
+        if (!resume)
+            out.both("  The state changed since read_restart: the forces are recomputed\n");
+        resume_fingerprint.reset();
+    }
     init();
     if (!box.defined) throw InputError("Run command before the box is defined (create_box)");
     if (!pair && grains.count() > 0) throw InputError("Run with grains but no pair_style");
@@ -189,6 +201,11 @@ void Simulation::setup() {
             out.warning(fmt::format("Time step {:.6g} exceeds 0.3 sqrt(m_min/k_n) = {:.6g}: "
                                     "contacts may be unstable",
                                     dt, 0.3 * tc));
+    }
+    if (resume) {
+        for (auto& f : fixes) f->setup();
+        needs_setup_ = false;
+        return;
     }
     neighbors.build(grains, shapes, box);
     neighbors.last_build_step = step;
@@ -237,7 +254,37 @@ void Simulation::step_once() {
         if (f->nevery <= 1 || step % f->nevery == 0) f->end_of_step();
     for (Fix* f : hook_[5])
         if (f->halt_requested()) stop_requested = true;
-    if (check_every > 0 && step % check_every == 0) check_state();
+    if (check_every > 0 && step % check_every == 0) check_state_or_save();
+}
+
+void Simulation::check_state_or_save() {
+    try {
+        check_state();
+    } catch (const RunError& e) {
+        std::string saved;
+        try {
+            saved = restart::write_emergency(*this, "failed");
+            for (auto& d : dumps)
+                if (d->last_written != step) {
+                    d->write();
+                    d->last_written = step;
+                }
+        } catch (const std::exception& inner) {
+            saved += std::string(saved.empty() ? "" : "; ") + "saving failed: " + inner.what();
+        }
+        throw RunError(std::string(e.what()) + ". State saved for inspection: " + saved);
+    }
+}
+
+void Simulation::stop_on_signal(int signal) {
+    signals::clear_stop();
+    if (thermo.last_step != step) thermo.line(*this);
+    const std::string saved = restart::write_emergency(*this, "signal");
+    out.both(fmt::format("Run interrupted by {} after step {}: restart file {} written\n",
+                         signals::name(signal), step, saved));
+    out.flush();
+    throw RunError(fmt::format("Interrupted by {} at step {}; continue with 'read_restart {}'",
+                               signals::name(signal), step, saved));
 }
 
 void Simulation::output_step() {
@@ -275,6 +322,42 @@ void Simulation::check_state() {
                     step, grains.tag[i], p.x, p.y));
         }
     }
+    // A grain crossing a large part of itself in one step: no contact can be resolved at that
+    // speed, the usual first sign of a time step too large for the stiffness.
+    for (std::size_t i = 0; i < n; ++i) {
+        const double r = grains.size[i] * shapes[grains.shape[i]].bounding_radius;
+        const double per_step = std::sqrt(norm2(grains.v[i])) * dt;
+        if (r > 0 && per_step > 0.25 * r)
+            throw RunError(fmt::format(
+                "Step {}: grain {} moves {:.3g} of its radius per step (speed {:.4g}). Likely "
+                "cause: the time step is too large for the contact stiffness (dt = {:.4g} "
+                "sqrt(m_min/k_n)), or a servo gain too high",
+                step, grains.tag[i], per_step / r, per_step / dt,
+                dt / std::max(critical_timestep(), 1e-300)));
+    }
+    // Energy growth: the kinetic energy multiplied by 1e4 between two checks while the fastest
+    // grain already covers 2% of its radius per step (a settling or loading run does neither).
+    const double ke = kinetic_energy();
+    if (checked_kinetic_energy_ > 0 && ke > 1e4 * checked_kinetic_energy_) {
+        std::size_t fastest = 0;
+        double fastest_ratio = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double r = grains.size[i] * shapes[grains.shape[i]].bounding_radius;
+            const double ratio = r > 0 ? std::sqrt(norm2(grains.v[i])) * dt / r : 0.0;
+            if (ratio > fastest_ratio) {
+                fastest_ratio = ratio;
+                fastest = i;
+            }
+        }
+        if (fastest_ratio > 0.02)
+            throw RunError(fmt::format(
+                "Step {}: the kinetic energy grew {:.3g} times since step {} (fastest grain {}). "
+                "Likely cause: the time step is too large for the contact stiffness (dt = {:.4g} "
+                "sqrt(m_min/k_n)), or a servo gain too high",
+                step, ke / checked_kinetic_energy_, step - check_every, grains.tag[fastest],
+                dt / std::max(critical_timestep(), 1e-300)));
+    }
+    checked_kinetic_energy_ = ke;
     if (pair) {
         const double h = pair->max_relative_overlap();
         if (h > 0.5)
@@ -303,10 +386,13 @@ void Simulation::run(long long n, bool pre, bool post) {
             d->write();
             d->last_written = step;
         }
+    if (const int signal = signals::pending_stop()) stop_on_signal(signal);
     while (step < run_last && !stop_requested) {
         step_once();
         output_step();
+        restart::write_periodic(*this);
         progress.update(step, out);
+        if (const int signal = signals::pending_stop()) stop_on_signal(signal);
     }
     if (thermo.last_step != step) thermo.line(*this);
     const double seconds = progress.elapsed();

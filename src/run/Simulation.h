@@ -107,11 +107,28 @@ public:
     /// Raises RunError naming the step, the grain and the likely cause when the state is broken.
     void check_state();
 
+    // --- restart files (src/restart) -----------------------------------------------------------
+    /// `restart N file [file2]`: a checkpoint every N steps (0: none).
+    struct RestartSchedule {
+        long long every = 0;
+        std::vector<std::string> files; ///< one name (`*` = step) or two that alternate
+        std::size_t next = 0;           ///< which of two files comes next
+        long long last_step = -1;       ///< the step last checkpointed
+    } restart_schedule;
+    /// Set by read_restart: the next setup reuses the saved forces (bit-identical continuation)
+    /// when the state still has this fingerprint, i.e. the deck changed nothing that moves grains.
+    std::optional<std::uint32_t> resume_fingerprint;
+
 private:
     void integrate_walls();
     void output_step();
+    /// check_state(), and on failure a last restart file and dump for inspection.
+    void check_state_or_save();
+    /// SIGINT/SIGTERM seen: writes a restart and the pending output, then raises RunError.
+    void stop_on_signal(int signal);
     std::vector<Fix*> hook_[6];
     bool needs_setup_ = true;
+    double checked_kinetic_energy_ = -1.0; ///< at the previous check_state (energy growth)
 };
 
 } // namespace granula

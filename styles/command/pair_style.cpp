@@ -17,6 +17,7 @@ void pair_coeff_command(Interpreter& in, const Args& args) {
     Simulation& sim = in.sim();
     if (!sim.pair) throw InputError("Pair_coeff command before pair_style is defined");
     sim.pair->coeff(args);
+    sim.pair->coeff_lines.push_back(args); // replayed by read_restart
 }
 } // namespace
 } // namespace granula

@@ -85,7 +85,11 @@ public:
                                       id_, inertial_, g.mass, s3, edot_));
         }
         rate_set_ = true;
-        controller_.vmax = vmax_given_ > 0.0 ? vmax_given_ : default_wall_speed(sim_);
+        // The first run after read_restart keeps the saved speed limit (see fix servo/wall).
+        controller_.vmax = restored_vmax_ > 0.0 ? restored_vmax_
+                           : vmax_given_ > 0.0  ? vmax_given_
+                                                : default_wall_speed(sim_);
+        restored_vmax_ = -1.0;
         if (!(controller_.vmax > 0.0))
             throw InputError("fix biaxial: cannot derive a default vmax: give 'vmax V'");
     }
@@ -126,6 +130,7 @@ public:
         w.value(edot_);
         w.value(rate_set_);
         w.value(target_.value);
+        w.value(controller_.vmax);
     }
     void read_state(BinaryReader& r) override {
         r.value(h0_);
@@ -133,6 +138,7 @@ public:
         r.value(edot_);
         r.value(rate_set_);
         r.value(target_.value);
+        r.value(restored_vmax_);
     }
 
 private:
@@ -145,6 +151,7 @@ private:
     StressTarget target_;
     ServoController controller_;
     double vmax_given_ = -1.0;
+    double restored_vmax_ = -1.0; ///< from a restart file, used by the next init only
 };
 
 } // namespace granula

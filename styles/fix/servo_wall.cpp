@@ -71,7 +71,12 @@ public:
                 throw InputError(std::string("fix servo/wall: wall '") + Box::name(s) +
                                  "' does not exist (create_box ... walls)");
         target_.check(sim_, "servo/wall");
-        controller_.vmax = vmax_given_ > 0.0 ? vmax_given_ : default_wall_speed(sim_);
+        // The first run after read_restart keeps the saved speed limit: the default one depends
+        // on the grains' masses, which fix expand may have changed since (bit-identical restart).
+        controller_.vmax = restored_vmax_ > 0.0 ? restored_vmax_
+                           : vmax_given_ > 0.0  ? vmax_given_
+                                                : default_wall_speed(sim_);
+        restored_vmax_ = -1.0;
         if (!(controller_.vmax > 0.0))
             throw InputError("fix servo/wall: cannot derive a default vmax (no grains or no "
                              "pair style): give 'vmax V'");
@@ -96,13 +101,15 @@ public:
     void read_state(BinaryReader& r) override {
         r.value(target_.value);
         r.value(controller_.vmax);
+        restored_vmax_ = controller_.vmax;
     }
 
 private:
     std::vector<int> sides_;
     StressTarget target_;
     ServoController controller_;
-    double vmax_given_ = -1.0; ///< -1: the default
+    double vmax_given_ = -1.0;    ///< -1: the default
+    double restored_vmax_ = -1.0; ///< from a restart file, used by the next init only
 };
 
 } // namespace granula

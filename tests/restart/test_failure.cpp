@@ -1,0 +1,182 @@
+// Failure handling (issue 8): a blown-up run stops at the periodic check with an error naming
+// the step, a grain and the likely cause, and leaves a restart file for inspection; SIGTERM on a
+// real child process ends the run after the step in progress with a readable restart file and a
+// non-zero exit status.
+#include "input/Interpreter.h"
+#include "output/Output.h"
+#include "restart/Restart.h"
+#include "run/Simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace granula {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Deck {
+    Output out;
+    std::unique_ptr<Interpreter> in;
+    Deck() {
+        out.set_screen("none");
+        in = std::make_unique<Interpreter>(out);
+    }
+    void run(const std::string& lines) {
+        std::istringstream text(lines);
+        for (std::string line; std::getline(text, line);)
+            if (!line.empty()) in->one(line);
+    }
+    Simulation& sim() { return in->sim(); }
+    std::string error(const std::string& lines) {
+        try {
+            run(lines);
+        } catch (const std::exception& e) {
+            return e.what();
+        }
+        return "no error";
+    }
+};
+
+struct TempDir {
+    fs::path path;
+    explicit TempDir(const std::string& name) {
+        path = fs::temp_directory_path() /
+               ("granula-failure-" + std::to_string(::getpid()) + "-" + name);
+        fs::remove_all(path);
+        fs::create_directories(path);
+    }
+    ~TempDir() { fs::remove_all(path); }
+};
+
+/// Trimers falling on the floor; kn = 1e5 N/m gives sqrt(m_min/k_n) ~ 2e-4 s for these grains.
+std::string scene(double dt) {
+    std::ostringstream s;
+    s << "units si\n"
+         "region box block 0 0.02 0 0.02\n"
+         "create_box box\n"
+         "create_grains 40 shape clump alpha 0.3 radius 0.001 area_ratio 2 density 2600 seed 7\n"
+         "pair_style clump\n"
+         "pair_coeff * * kn 1e5 mu 0.5 damping 0.1\n"
+         "timestep "
+      << dt
+      << "\n"
+         "fix move all verlet\n"
+         "fix down all gravity 9.81 vector 0 -1\n"
+         "thermo 0\n";
+    return s.str();
+}
+
+TEST(FailureHandling, UnstableTimeStepIsCaught) {
+    TempDir dir("blowup");
+    Deck stable;
+    stable.run(scene(2e-5) + "restart 1000000 " + (dir.path / "ck.*").string());
+    EXPECT_EQ(stable.error("run 4000"), "no error"); // the check does not fire on a sound run
+
+    Deck unstable;
+    unstable.run(scene(6e-4) + "restart 1000000 " + (dir.path / "ck.*").string());
+    const double tc = unstable.sim().critical_timestep();
+    ASSERT_GT(tc, 0.0);
+    ASSERT_GT(6e-4 / tc, 2.0); // beyond Verlet's stability limit omega dt = 2 for any pair
+    const std::string e = unstable.error("run 20000");
+    ASSERT_NE(e, "no error");
+    EXPECT_NE(e.find("Step "), std::string::npos) << e;
+    EXPECT_NE(e.find("grain "), std::string::npos) << e;
+    EXPECT_NE(e.find("time step"), std::string::npos) << e;
+    const long long failed_step = unstable.sim().step;
+    EXPECT_EQ(failed_step % 1000, 0); // found at the periodic check
+    EXPECT_NE(e.find("Step " + std::to_string(failed_step)), std::string::npos) << e;
+    // the last state, for inspection, reads back
+    const fs::path saved =
+        dir.path / ("granula." + std::to_string(failed_step) + ".failed.restart");
+    EXPECT_NE(e.find(saved.string()), std::string::npos) << e;
+    ASSERT_TRUE(fs::exists(saved));
+    Deck reader;
+    reader.run("read_restart " + saved.string());
+    EXPECT_EQ(reader.sim().step, failed_step);
+    EXPECT_EQ(reader.sim().grains.count(), 40u);
+}
+
+/// Starts the real binary on `deck` in `dir` (log in dir/log.txt); returns its pid.
+pid_t spawn(const fs::path& dir, const std::string& deck) {
+    std::ofstream(dir / "deck.in") << deck;
+    const pid_t pid = fork();
+    if (pid == 0) {
+        if (chdir(dir.c_str()) != 0) _exit(126);
+        if (!freopen("stdout.txt", "w", stdout) || !freopen("stderr.txt", "w", stderr)) _exit(126);
+        execl(GRANULA_BINARY, "granula", "-in", "deck.in", "-log", "log.txt", "-screen", "none",
+              static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    return pid;
+}
+
+/// Waits for the child at most `seconds`; kills it (and returns -1) when it does not end.
+int wait_for(pid_t pid, double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    int status = 0;
+    while (std::chrono::steady_clock::now() < end) {
+        if (waitpid(pid, &status, WNOHANG) == pid) return status;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    return -1;
+}
+
+std::string read_text(const fs::path& p) {
+    std::ifstream in(p);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void expect_clean_stop(int signal, const char* name) {
+    TempDir dir(name);
+    const pid_t pid = spawn(dir.path, scene(2e-5) + "restart 500 ck.*.restart\nrun 1000000000\n");
+    ASSERT_GT(pid, 0);
+    // Running: the first checkpoint exists (the handlers are installed before the deck runs).
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!fs::exists(dir.path / "ck.500.restart") && std::chrono::steady_clock::now() < end)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    ASSERT_TRUE(fs::exists(dir.path / "ck.500.restart")) << read_text(dir.path / "log.txt");
+    kill(pid, signal);
+    const int status = wait_for(pid, 60);
+    ASSERT_NE(status, -1) << "the child did not stop on " << name;
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping cleanly";
+    EXPECT_NE(WEXITSTATUS(status), 0);
+
+    const std::string log = read_text(dir.path / "log.txt");
+    const std::string marker = std::string("Interrupted by ") + name + " at step ";
+    const auto at = log.find(marker);
+    ASSERT_NE(at, std::string::npos) << log;
+    const long long step = std::stoll(log.substr(at + marker.size()));
+    EXPECT_GE(step, 500);
+    const fs::path file = dir.path / ("ck." + std::to_string(step) + ".restart");
+    ASSERT_TRUE(fs::exists(file)) << log;
+    Deck reader;
+    reader.run("read_restart " + file.string());
+    EXPECT_EQ(reader.sim().step, step);
+    EXPECT_EQ(reader.sim().grains.count(), 40u);
+    EXPECT_EQ(reader.error("run 100"), "no error"); // and the run goes on from it
+    EXPECT_EQ(reader.sim().step, step + 100);
+}
+
+TEST(FailureHandling, SigtermWritesRestartAndExitsNonZero) {
+    expect_clean_stop(SIGTERM, "SIGTERM");
+}
+TEST(FailureHandling, SigintWritesRestartAndExitsNonZero) {
+    expect_clean_stop(SIGINT, "SIGINT");
+}
+
+} // namespace
+} // namespace granula
