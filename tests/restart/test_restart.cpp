@@ -139,6 +139,14 @@ TEST(Restart, BitIdenticalGear3) {
     expect_bit_identical_continuation(falling_clumps("gear3"), 1500, "gear3");
 }
 
+// Frictional hexagons (pair_style polygon/shadow, feature-keyed springs) falling in a box.
+TEST(Restart, BitIdenticalPolygons) {
+    std::string scene = falling_clumps("gear3");
+    scene.replace(scene.find("shape clump alpha 0.3"), 21, "shape hexagon alpha 0.2");
+    scene.replace(scene.find("pair_style clump"), 16, "pair_style polygon/shadow");
+    expect_bit_identical_continuation(scene, 1500, "polygons", false);
+}
+
 // Walls driven by fixes with internal state: grains growing (expand) against servoed walls, and
 // a biaxial test. The wall positions are compared too.
 TEST(Restart, BitIdenticalExpandAndServo) {
