@@ -58,6 +58,24 @@ def lookup_table(lo, hi, cool_to_warm=True):
     return lut
 
 
+def scalar_bar(lut, title):
+    """A colour legend in the right margin, outside the scene's viewport."""
+    bar = vtk.vtkScalarBarActor()
+    bar.SetLookupTable(lut)
+    bar.SetTitle(title)
+    bar.SetNumberOfLabels(4)
+    bar.UnconstrainedFontSizeOn()
+    for text in (bar.GetTitleTextProperty(), bar.GetLabelTextProperty()):
+        text.SetColor(0, 0, 0)
+        text.SetFontSize(16)
+        text.ItalicOff()
+    bar.GetPositionCoordinate().SetCoordinateSystemToNormalizedViewport()
+    bar.SetPosition(0.2, 0.15)
+    bar.SetWidth(0.5)
+    bar.SetHeight(0.7)
+    return bar
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("grains", help="grains .vtp of a snapshot, or the grains .pvd")
@@ -69,7 +87,7 @@ def main():
     parser.add_argument("--step", default="last", help="with a .pvd: first, last or an index")
     parser.add_argument("--contacts", action="store_true",
                         help="draw the contacts as tubes sized and coloured by fn")
-    parser.add_argument("--tube", type=float, default=0.25,
+    parser.add_argument("--tube", type=float, default=0.3,
                         help="tube radius at the largest fn, in units of the mean grain size")
     parser.add_argument("--size", type=int, nargs=2, default=[1200, 1200], metavar=("W", "H"))
     args = parser.parse_args()
@@ -78,6 +96,10 @@ def main():
     grains = read(grains_file)
     renderer = vtk.vtkRenderer()
     renderer.SetBackground(1, 1, 1)
+    renderer.SetViewport(0.0, 0.0, 0.85, 1.0)
+    legend = vtk.vtkRenderer()
+    legend.SetBackground(1, 1, 1)
+    legend.SetViewport(0.85, 0.0, 1.0, 1.0)
 
     array = grains.GetCellData().GetArray(args.field)
     if array is None:
@@ -134,9 +156,12 @@ def main():
             contacts.GetPointData().SetActiveScalars("fn")
             tubes = vtk.vtkTubeFilter()
             tubes.SetInputData(contacts)
-            tubes.SetVaryRadiusToVaryRadiusByAbsoluteScalar()
-            # Radius = fn * factor: the strongest contact gets `tube` mean sizes.
-            tubes.SetRadius(args.tube * mean_size / fn_hi)
+            # By Scalar maps fn from its minimum to its maximum onto radii from Radius to
+            # Radius * RadiusFactor: the weakest contact a hairline, the strongest `tube` sizes.
+            thinnest = 0.02 * mean_size
+            tubes.SetVaryRadiusToVaryRadiusByScalar()
+            tubes.SetRadius(thinnest)
+            tubes.SetRadiusFactor(max(args.tube * mean_size / thinnest, 1.0))
             tubes.SetNumberOfSides(8)
             tubes.CappingOn()
             tube_mapper = vtk.vtkPolyDataMapper()
@@ -148,13 +173,7 @@ def main():
             tube_actor = vtk.vtkActor()
             tube_actor.SetMapper(tube_mapper)
             renderer.AddActor(tube_actor)
-            bar = vtk.vtkScalarBarActor()
-            bar.SetLookupTable(tube_mapper.GetLookupTable())
-            bar.SetTitle("fn")
-            bar.SetNumberOfLabels(4)
-            bar.GetTitleTextProperty().SetColor(0, 0, 0)
-            bar.GetLabelTextProperty().SetColor(0, 0, 0)
-            renderer.AddActor2D(bar)
+            legend.AddActor2D(scalar_bar(tube_mapper.GetLookupTable(), "fn"))
 
     walls_file = sibling(grains_file, "walls")
     if walls_file:
@@ -168,18 +187,13 @@ def main():
         renderer.AddActor(wall_actor)
 
     if not args.contacts:
-        bar = vtk.vtkScalarBarActor()
-        bar.SetLookupTable(grain_mapper.GetLookupTable())
-        bar.SetTitle(args.field)
-        bar.SetNumberOfLabels(4)
-        bar.GetTitleTextProperty().SetColor(0, 0, 0)
-        bar.GetLabelTextProperty().SetColor(0, 0, 0)
-        renderer.AddActor2D(bar)
+        legend.AddActor2D(scalar_bar(grain_mapper.GetLookupTable(), args.field))
 
     window = vtk.vtkRenderWindow()
     window.SetOffScreenRendering(1)
     window.SetSize(*args.size)
     window.AddRenderer(renderer)
+    window.AddRenderer(legend)
     renderer.ResetCamera()
     renderer.GetActiveCamera().Zoom(1.15)
     window.Render()
