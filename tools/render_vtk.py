@@ -3,6 +3,7 @@
 
     tools/render_vtk.py dumps/run_grains.5000.vtp -o sample.png --field rotation
     tools/render_vtk.py dumps/run_grains.pvd --step last --contacts -o chains.png
+    xvfb-run -a tools/render_vtk.py ...      (no display: Debian's VTK renders through X only)
 
 The grains file (a .vtp, or a .pvd collection with --step) is coloured by a cell field; the
 contacts and walls files of the same snapshot are found by name (run_grains.* -> run_contacts.*,
