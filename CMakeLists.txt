@@ -47,6 +47,9 @@ add_library(granula_core STATIC ${GRANULA_CORE_SOURCES})
 target_include_directories(granula_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
 target_link_libraries(granula_core PUBLIC granula_flags fmt::fmt Eigen3::Eigen ZLIB::ZLIB)
 target_compile_definitions(granula_core PUBLIC GRANULA_VERSION="${PROJECT_VERSION}")
+# Only this file: fast-math makes glibc declare its vector sin/cos (libmvec); see the file.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/grains/Orientation.cpp
+                            PROPERTIES COMPILE_OPTIONS "-ffast-math")
 
 # Styles register themselves from their own files. They are an OBJECT library so that the linker
 # never drops a registration: every object goes into every executable that uses them.

@@ -17,6 +17,7 @@ struct Wall {
     double shear = 0.0;         ///< tangential force on it [N/m]
     int contacts = 0;           ///< contact points touching it this step
     double stiffness_sum = 0.0; ///< sum of k_n over its contact points (servo gains)
+    double damping_sum = 0.0;   ///< sum of the normal viscous g_n over its points (servo gains)
     bool exists = false;
 };
 

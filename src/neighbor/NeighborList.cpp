@@ -102,6 +102,7 @@ void NeighborList::build(const Grains& grains, const Shapes& shapes, const Box& 
     first[n] = static_cast<int>(partner.size());
 
     x_at_build_ = grains.x;
+    size_at_build_ = grains.size;
     radius_at_build_ = bounding_radius;
     valid_ = true;
     ++builds;
@@ -115,11 +116,15 @@ bool NeighborList::needs_rebuild(const Grains& grains, const Shapes& shapes, lon
     if (!settings.check) return true;
     const std::size_t n = grains.count();
     double max_move2 = 0.0, max_growth = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-        max_move2 = std::max(max_move2, norm2(grains.x[i] - x_at_build_[i]));
-        const double r = grains.size[i] * shapes[grains.shape[i]].bounding_radius;
-        max_growth = std::max(max_growth, r - radius_at_build_[i]);
-    }
+    const Vec2* x = grains.x.data();
+    const Vec2* x0 = x_at_build_.data();
+    for (std::size_t i = 0; i < n; ++i) max_move2 = std::max(max_move2, norm2(x[i] - x0[i]));
+    // Sizes change only under grain expansion: look the shapes up only when some size did.
+    if (!std::equal(grains.size.begin(), grains.size.end(), size_at_build_.begin()))
+        for (std::size_t i = 0; i < n; ++i) {
+            const double r = grains.size[i] * shapes[grains.shape[i]].bounding_radius;
+            max_growth = std::max(max_growth, r - radius_at_build_[i]);
+        }
     return 2.0 * (std::sqrt(max_move2) + max_growth) > skin_used;
 }
 

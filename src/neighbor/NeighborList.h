@@ -50,7 +50,7 @@ public:
 private:
     bool valid_ = false;
     std::vector<Vec2> x_at_build_;
-    std::vector<double> radius_at_build_;
+    std::vector<double> size_at_build_, radius_at_build_;
     // Scratch for the cell grid, kept to avoid allocation in later builds.
     std::vector<int> cell_head_, cell_next_;
     std::vector<int> old_first_, old_partner_;

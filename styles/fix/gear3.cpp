@@ -28,29 +28,29 @@ public:
     void setup() override {
         if (started_) return;
         const Grains& g = sim_.grains;
-        for (int i : rows_) {
+        for_each_row([&](int i) {
             a_[i] = (1.0 / g.mass[i]) * g.f[i];
             alpha_[i] = g.torque[i] / g.inertia[i];
-        }
+        });
         started_ = true;
     }
     void initial_integrate() override { // predictor (Taylor series)
         Grains& g = sim_.grains;
         const double dt = sim_.dt, dt2 = dt * dt / 2, dt3 = dt * dt * dt / 6;
-        for (int i : rows_) {
+        for_each_row([&](int i) {
             g.x[i] += dt * g.v[i] + dt2 * a_[i] + dt3 * b_[i];
             g.v[i] += dt * a_[i] + dt2 * b_[i];
             a_[i] += dt * b_[i];
             g.theta[i] += dt * g.omega[i] + dt2 * alpha_[i] + dt3 * beta_[i];
             g.omega[i] += dt * alpha_[i] + dt2 * beta_[i];
             alpha_[i] += dt * beta_[i];
-        }
+        });
     }
     void final_integrate() override { // corrector
         Grains& g = sim_.grains;
         const double dt = sim_.dt;
         const double c0 = dt * dt / 12.0, c1 = 5.0 * dt / 12.0, c3 = 1.0 / dt;
-        for (int i : rows_) {
+        for_each_row([&](int i) {
             const Vec2 da = (1.0 / g.mass[i]) * g.f[i] - a_[i];
             g.x[i] += c0 * da;
             g.v[i] += c1 * da;
@@ -61,7 +61,7 @@ public:
             g.omega[i] += c1 * dal;
             alpha_[i] += dal;
             beta_[i] += c3 * dal;
-        }
+        });
     }
     void write_state(BinaryWriter& w) const override {
         w.vector(a_);

@@ -18,6 +18,7 @@ void IntegratorFix::init() {
     const auto& mask = sim_.grains.mask;
     for (std::size_t i = 0; i < mask.size(); ++i)
         if (mask[i] & bit_) rows_.push_back(static_cast<int>(i));
+    all_rows_ = rows_.size() == mask.size();
 }
 
 } // namespace granula

@@ -17,7 +17,19 @@ public:
     bool integrates() const override { return true; }
 
 protected:
+    /// Calls f(i) for every grain of the group: a plain counted loop when the group is every
+    /// grain (the usual case), so the compiler can vectorise the update.
+    template <class F> void for_each_row(F&& f) const {
+        if (all_rows_) {
+            const int n = static_cast<int>(rows_.size());
+            for (int i = 0; i < n; ++i) f(i);
+        } else {
+            for (int i : rows_) f(i);
+        }
+    }
+
     std::vector<int> rows_; ///< grains of the group
+    bool all_rows_ = false; ///< rows_ is 0, 1, ..., n-1
     std::uint32_t bit_ = 1;
 };
 

@@ -25,28 +25,28 @@ public:
     void setup() override { // the half kick of grains not yet started
         Grains& g = sim_.grains;
         const double half = 0.5 * sim_.dt;
-        for (int i : rows_) {
-            if (started_[i]) continue;
+        for_each_row([&](int i) {
+            if (started_[i]) return; // from the lambda: next row
             g.v[i] += (half / g.mass[i]) * g.f[i];
             g.omega[i] += half * g.torque[i] / g.inertia[i];
             started_[i] = 1;
-        }
+        });
     }
     void initial_integrate() override {
         Grains& g = sim_.grains;
         const double dt = sim_.dt;
-        for (int i : rows_) {
+        for_each_row([&](int i) {
             g.x[i] += dt * g.v[i];
             g.theta[i] += dt * g.omega[i];
-        }
+        });
     }
     void final_integrate() override {
         Grains& g = sim_.grains;
         const double dt = sim_.dt;
-        for (int i : rows_) {
+        for_each_row([&](int i) {
             g.v[i] += (dt / g.mass[i]) * g.f[i];
             g.omega[i] += dt * g.torque[i] / g.inertia[i];
-        }
+        });
     }
     void write_state(BinaryWriter& w) const override { w.vector(started_); }
     void read_state(BinaryReader& r) override { r.vector(started_); }

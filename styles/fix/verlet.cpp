@@ -16,20 +16,35 @@ public:
     void initial_integrate() override {
         Grains& g = sim_.grains;
         const double dt = sim_.dt, half = 0.5 * sim_.dt;
-        for (int i : rows_) {
-            g.v[i] += (half / g.mass[i]) * g.f[i];
-            g.omega[i] += half * g.torque[i] / g.inertia[i];
-            g.x[i] += dt * g.v[i];
-            g.theta[i] += dt * g.omega[i];
-        }
+        // Raw restrict pointers: the columns never alias, and saying so lets the loop vectorise.
+        Vec2* __restrict x = g.x.data();
+        Vec2* __restrict v = g.v.data();
+        double* __restrict theta = g.theta.data();
+        double* __restrict omega = g.omega.data();
+        const Vec2* __restrict f = g.f.data();
+        const double* __restrict torque = g.torque.data();
+        const double* __restrict mass = g.mass.data();
+        const double* __restrict inertia = g.inertia.data();
+        for_each_row([&](int i) {
+            v[i] += (half / mass[i]) * f[i];
+            omega[i] += half * torque[i] / inertia[i];
+            x[i] += dt * v[i];
+            theta[i] += dt * omega[i];
+        });
     }
     void final_integrate() override {
         Grains& g = sim_.grains;
         const double half = 0.5 * sim_.dt;
-        for (int i : rows_) {
-            g.v[i] += (half / g.mass[i]) * g.f[i];
-            g.omega[i] += half * g.torque[i] / g.inertia[i];
-        }
+        Vec2* __restrict v = g.v.data();
+        double* __restrict omega = g.omega.data();
+        const Vec2* __restrict f = g.f.data();
+        const double* __restrict torque = g.torque.data();
+        const double* __restrict mass = g.mass.data();
+        const double* __restrict inertia = g.inertia.data();
+        for_each_row([&](int i) {
+            v[i] += (half / mass[i]) * f[i];
+            omega[i] += half * torque[i] / inertia[i];
+        });
     }
 };
 

@@ -1,6 +1,7 @@
 #include "styles/pair/clump.h"
 
 #include "core/Binary.h"
+#include "grains/Orientation.h"
 #include "run/Simulation.h"
 
 #include <algorithm>
@@ -21,6 +22,7 @@ void ClumpPair::reset_history() {
     history_.clear();
     wall_history_.clear();
     builds_seen_ = -1;
+    wall_selection_build_ = -1;
 }
 
 void ClumpPair::init() {
@@ -37,6 +39,7 @@ void ClumpPair::init() {
     size_buffers();
     init_step_ = sim_.step;
     setup_pending_ = true;
+    wall_selection_build_ = -1; // grains or walls may have been changed by the deck
 }
 
 void ClumpPair::size_buffers() {
@@ -58,15 +61,42 @@ void ClumpPair::refresh_members() {
     const std::size_t n = g.count();
     for (std::size_t i = 0; i < n; ++i) bound_[i] = g.size[i] * shapes[g.shape[i]].bounding_radius;
     if (all_discs_) return;
+    cos_sin(g.theta, cos_, sin_);
     for (std::size_t i = 0; i < n; ++i) {
         const ShapeInfo& s = shapes[g.shape[i]];
-        const double c = std::cos(g.theta[i]), sn = std::sin(g.theta[i]), scale = g.size[i];
+        const double c = cos_[i], sn = sin_[i], scale = g.size[i];
         int m = member_first_[i];
         for (int k = 0; k < s.count; ++k, ++m) {
             member_x_[m] = g.x[i] + scale * rotate(shapes.member_centre[s.first + k], c, sn);
             member_r_[m] = scale * shapes.member_radius[s.first + k];
         }
     }
+}
+
+void ClumpPair::select_wall_candidates() {
+    const Grains& g = sim_.grains;
+    const Box& box = sim_.box;
+    const NeighborList& nl = sim_.neighbors;
+    const double skin = nl.skin_used;
+    bool stale = nl.builds != wall_selection_build_;
+    for (int side = 0; side < 4 && !stale; ++side)
+        stale = box.wall[side].exists &&
+                std::abs(box.wall[side].position - wall_position_at_selection_[side]) > 0.5 * skin;
+    if (!stale) return;
+    const int n = static_cast<int>(g.count());
+    for (int side = 0; side < 4; ++side) {
+        auto& list = wall_candidates_[side];
+        list.clear();
+        const Wall& wall = box.wall[side];
+        wall_position_at_selection_[side] = wall.position;
+        if (!wall.exists) continue;
+        const double sign = (side == xlo || side == ylo) ? 1.0 : -1.0;
+        for (int i = 0; i < n; ++i) {
+            const double coord = side < 2 ? g.x[i].x : g.x[i].y;
+            if (sign * (coord - wall.position) < bound_[i] + skin) list.push_back(i);
+        }
+    }
+    wall_selection_build_ = nl.builds;
 }
 
 namespace {
@@ -107,8 +137,14 @@ template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_grains
             const Vec2 dij = g.x[j] - xi;
             const double reach = ri + bound[j];
             if (norm2(dij) >= reach * reach) continue;
-            const double meff = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
-            const double gn = sqrt_kn2 * std::sqrt(meff);
+            // The pair's damping coefficient, computed at its first point in contact: most
+            // neighbour pairs of clumps overlap by bounding circle only.
+            double gn = -1.0;
+            auto damping = [&] {
+                if (gn < 0.0)
+                    gn = sqrt_kn2 * std::sqrt(g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]));
+                return gn;
+            };
             if constexpr (Friction) point_law.mu = pair_mu(g, i, j, law.mu, mu_override_);
             const std::size_t table_start = table.size();
             int points = 0;
@@ -127,11 +163,13 @@ template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_grains
                 double xi_t = 0.0;
                 if constexpr (Friction) xi_t = history_.previous_xi(p, feature);
                 const ContactForce cf =
-                    contact_force(point_law, h, nrm, vrel, gn, xi_t, dt, Friction);
+                    contact_force(point_law, h, nrm, vrel, damping(), xi_t, dt, Friction);
                 if constexpr (Friction) history_.store(p, Spring{feature, xi_t, {}});
                 const Vec2 F = cf.fn * nrm + cf.ft * perp(nrm);
                 apply(g, i, j, x, F);
-                max_overlap = std::max(max_overlap, h / std::min(ra, rb));
+                // Compare before dividing: the ratio is needed only when it is a new maximum.
+                const double rmin = std::min(ra, rb);
+                if (h > max_overlap * rmin) max_overlap = h / rmin;
                 ++points;
                 if constexpr (Record)
                     table.push_back(ContactPoint{i, j, feature, x, nrm, h, cf.fn, cf.ft,
@@ -161,7 +199,6 @@ template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_walls(
     Box& box = sim_.box;
     const ContactLaw& law = coeff_.wall;
     const double dt = spring_dt;
-    const int n = static_cast<int>(g.count());
     const double* bound = bound_.data();
     auto& table = sim_.contacts.points;
     double max_overlap = max_overlap_;
@@ -175,7 +212,7 @@ template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_walls(
         const Vec2 nrm = -inward; // from the grain (i) to the wall (j)
         const double sign = (side == xlo || side == ylo) ? 1.0 : -1.0;
         const Vec2 wall_velocity = side < 2 ? Vec2{wall.velocity, 0.0} : Vec2{0.0, wall.velocity};
-        for (int i = 0; i < n; ++i) {
+        for (int i : wall_candidates_[side]) {
             const double coord = side < 2 ? g.x[i].x : g.x[i].y;
             const double gap = sign * (coord - wall.position); // centre's distance inside the wall
             if (gap >= bound[i]) continue;
@@ -202,8 +239,9 @@ template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_walls(
                 wall.force += cf.fn;
                 wall.shear += cf.ft;
                 wall.stiffness_sum += law.kn;
+                wall.damping_sum += gn;
                 ++wall.contacts;
-                max_overlap = std::max(max_overlap, h / ra);
+                if (h > max_overlap * ra) max_overlap = h / ra;
                 ++points;
                 if constexpr (Record)
                     table.push_back(ContactPoint{i, -1 - side, feature, x, nrm, h, cf.fn, cf.ft,
@@ -229,6 +267,7 @@ void ClumpPair::compute() {
     const std::size_t n = sim_.grains.count();
     if (member_first_.size() != n + 1) size_buffers(); // grains added or removed mid-run
     refresh_members();
+    select_wall_candidates();
     // The run's setup recomputes the forces of a step already integrated: the springs keep their
     // elongation (LAMMPS's shearupdate = 0 in setup), so that splitting a run changes nothing.
     const bool setup = setup_pending_ && sim_.step == init_step_;

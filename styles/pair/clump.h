@@ -40,6 +40,7 @@ private:
     template <bool Discs, bool Friction, bool Record> void compute_grains(double spring_dt);
     template <bool Discs, bool Friction, bool Record> void compute_walls(double spring_dt);
     void refresh_members();
+    void select_wall_candidates();
     void size_buffers();
 
     PairCoefficients coeff_;
@@ -56,10 +57,18 @@ private:
     double max_overlap_ = 0.0;
     /// Bounding radius of each grain now (size * shape radius): grains may grow between rebuilds.
     std::vector<double> bound_;
+    /// Grains that can touch each wall before the next reselection: those within their bounding
+    /// radius + skin of the wall at selection time. Between neighbour rebuilds a grain moves and
+    /// grows less than skin/2 in all; reselecting also when a wall has moved skin/2 keeps every
+    /// possible wall contact in the list, so the scan is O(grains near walls), not O(N).
+    std::vector<int> wall_candidates_[4];
+    double wall_position_at_selection_[4] = {};
+    long long wall_selection_build_ = -1;
     // World-frame member discs, refreshed once per step (CSR by grain).
     std::vector<int> member_first_;
     std::vector<Vec2> member_x_;
     std::vector<double> member_r_;
+    std::vector<double> cos_, sin_; ///< of each grain's angle, this step
 };
 
 } // namespace granula

@@ -3,11 +3,12 @@
 //
 //   granula_bench disc  FILE.data [steps] [repeats]   LAMMPS sphere data (periodic box): discs
 //   granula_bench clump FILE.data [steps] [repeats]   LAMMPS data with molecule ids: trimers
-//   granula_bench scene KIND N [steps] [repeats]      a packing Granula makes itself (disc, clump
-//                                                     alpha 0.3, hexagon alpha 0.3), settled in
-//                                                     walls
-// Prints one line per repeat and a final "median ns/grain-step" line. Walls replace the periodic
-// sides: they sit just outside the packing (no initial wall overlap), servo-free and fixed.
+//   options: --mu M      friction (default 0.5, as the LAMMPS decks; 0 = frictionless path)
+//            --record    also fill the contact table every step (what a compute/dump costs)
+//            --as-clumps discs through the general clump kernel (what the disc path saves)
+// Prints one line per repeat and a final median line, in wall-clock and in process CPU time:
+// CPU time is what to compare on a shared machine (other processes do not inflate it). Walls
+// replace the periodic sides: they sit just outside the packing, fixed.
 #include "api/Style.h"
 #include "grains/Random.h"
 #include "output/Output.h"
@@ -16,6 +17,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
@@ -33,35 +35,57 @@ struct Atom {
     double diameter, x, y;
 };
 
-std::vector<Atom> read_lammps_atoms(const std::string& path, bool molecular) {
+struct LammpsData {
+    std::vector<Atom> atoms;
+    double lx = 0.0, ly = 0.0; ///< periodic box lengths
+};
+
+/// Reads a LAMMPS `atom_style sphere` data file (write_data), with the `Molecules` section that
+/// `fix property/atom mol` adds when `molecular`.
+LammpsData read_lammps_data(const std::string& path, bool molecular) {
     std::ifstream in(path);
     if (!in) throw InputError("cannot open " + path);
-    std::string line;
-    std::vector<Atom> atoms;
-    bool in_atoms = false;
+    LammpsData data;
+    std::map<long, std::size_t> row_of_id;
+    std::string line, section;
     while (std::getline(in, line)) {
-        if (line.rfind("Atoms", 0) == 0) {
-            in_atoms = true;
-            std::getline(in, line); // blank
-            continue;
-        }
-        if (!in_atoms) continue;
-        if (line.empty()) {
-            if (!atoms.empty()) break;
-            continue;
-        }
         std::istringstream ss(line);
-        Atom a{};
-        long type;
-        double density, z;
-        if (molecular)
-            ss >> a.id >> type >> a.diameter >> density >> a.x >> a.y >> z >> a.mol;
-        else
-            ss >> a.id >> type >> a.diameter >> density >> a.x >> a.y >> z;
-        if (!ss) break;
-        atoms.push_back(a);
+        double lo = 0.0, hi = 0.0;
+        std::string a, b;
+        if (section.empty() && (ss >> lo >> hi >> a >> b)) {
+            if (a == "xlo") data.lx = hi - lo;
+            if (a == "ylo") data.ly = hi - lo;
+            continue;
+        }
+        if (line.rfind("Atoms", 0) == 0 || line.rfind("Velocities", 0) == 0 ||
+            line.rfind("Molecules", 0) == 0) {
+            section = line.substr(0, line.find(' '));
+            continue;
+        }
+        if (line.empty()) continue;
+        std::istringstream row(line);
+        if (section == "Atoms") {
+            Atom at{};
+            long type;
+            double density, z;
+            if (row >> at.id >> type >> at.diameter >> density >> at.x >> at.y >> z) {
+                row_of_id[at.id] = data.atoms.size();
+                data.atoms.push_back(at);
+            }
+        } else if (section == "Molecules" && molecular) {
+            long id, mol;
+            if (row >> id >> mol) data.atoms.at(row_of_id.at(id)).mol = mol;
+        }
     }
-    return atoms;
+    if (data.atoms.empty()) throw InputError("no atoms in " + path);
+    return data;
+}
+
+/// The periodic image of `p` nearest to `ref`.
+Vec2 nearest_image(Vec2 p, Vec2 ref, double lx, double ly) {
+    p.x -= lx * std::round((p.x - ref.x) / lx);
+    p.y -= ly * std::round((p.y - ref.y) / ly);
+    return p;
 }
 
 void add_walls_around(Simulation& sim, double margin) {
@@ -88,6 +112,44 @@ void add_grain(Simulation& sim, Vec2 x, double angle, int shape, double size, in
                    s.polar_moment * std::pow(size, 4), tag);
 }
 
+/// Orders the grains along serpentine rows of cells, as LAMMPS's default `atom_modify sort` does
+/// for its atoms: neighbours in space become neighbours in memory (the data files are in id
+/// order, which is random in space).
+void sort_spatially(Simulation& sim) {
+    Grains& g = sim.grains;
+    const std::size_t n = g.count();
+    double x0 = 1e300, y0 = 1e300, rmax = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        x0 = std::min(x0, g.x[i].x);
+        y0 = std::min(y0, g.x[i].y);
+        rmax = std::max(rmax, g.size[i] * sim.shapes[g.shape[i]].bounding_radius);
+    }
+    const double cell = 2.0 * rmax;
+    std::vector<std::pair<long long, std::size_t>> keys(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto cx = static_cast<long long>((g.x[i].x - x0) / cell);
+        const auto cy = static_cast<long long>((g.x[i].y - y0) / cell);
+        keys[i] = {cy * 1000000 + (cy % 2 ? 999999 - cx : cx), i};
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<std::size_t> order(n);
+    for (std::size_t r = 0; r < n; ++r) order[r] = keys[r].second;
+    g.permute(order);
+}
+
+double cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// A compute that only asks the pair style to fill the contact table (--record).
+class ContactRecorder : public Compute {
+public:
+    explicit ContactRecorder(Simulation& sim) : Compute(sim, "bench_contacts", "all") {}
+    bool needs_contacts() const override { return true; }
+};
+
 void setup_physics(Simulation& sim, double mu) {
     sim.pair = PairRegistry::instance().get("clump", "pair style")(sim, {});
     // LAMMPS gran/hooke/history 1000 1000 5.0 0 0.5: gamma_n = 5 per unit m_eff; for the median
@@ -109,26 +171,51 @@ int main(int argc, char** argv) try {
     }
     const std::string kind = argv[1];
     const std::string file = argv[2];
-    const long long steps = argc > 3 ? std::atoll(argv[3]) : 20000;
-    const int repeats = argc > 4 ? std::atoi(argv[4]) : 3;
+    std::vector<std::string> positional;
+    double mu = 0.5;
+    bool record = false, as_clumps = false;
+    for (int a = 3; a < argc; ++a) {
+        const std::string arg = argv[a];
+        if (arg == "--mu" && a + 1 < argc)
+            mu = std::atof(argv[++a]);
+        else if (arg == "--record")
+            record = true;
+        else if (arg == "--as-clumps")
+            as_clumps = true;
+        else
+            positional.push_back(arg);
+    }
+    const long long steps = positional.size() > 0 ? std::atoll(positional[0].c_str()) : 20000;
+    const int repeats = positional.size() > 1 ? std::atoi(positional[1].c_str()) : 3;
     Output out;
     out.set_screen("none");
     Simulation sim(out);
     if (kind == "disc") {
         const int disc = sim.shapes.add_disc("disc");
+        // An (unused) clump shape in the table sends every disc through the general clump
+        // kernel: member refresh and member loops, what the disc path saves.
+        if (as_clumps) sim.shapes.add_trimer("unused_trimer", 0.3);
         int tag = 1;
-        for (const Atom& a : read_lammps_atoms(file, false))
+        for (const Atom& a : read_lammps_data(file, false).atoms)
             add_grain(sim, {a.x, a.y}, 0.0, disc, 0.5 * a.diameter, tag++);
     } else if (kind == "clump") {
         // Trimers r = d (alpha 0.5): the molecule's three discs give centre, size and angle.
+        const LammpsData data = read_lammps_data(file, true);
         std::map<long, std::vector<Atom>> mols;
-        for (const Atom& a : read_lammps_atoms(file, true)) mols[a.mol].push_back(a);
+        for (const Atom& a : data.atoms) mols[a.mol].push_back(a);
         const int trimer = sim.shapes.add_trimer("trimer", 0.5);
         int tag = 1;
         for (auto& [mol, atoms] : mols) {
             if (atoms.size() != 3) throw InputError("molecule is not a trimer");
             Vec2 c{};
-            for (auto& a : atoms) c += Vec2{a.x, a.y};
+            // A clump across the periodic boundary: gather its discs around the first one.
+            for (auto& a : atoms) {
+                const Vec2 p =
+                    nearest_image({a.x, a.y}, {atoms[0].x, atoms[0].y}, data.lx, data.ly);
+                a.x = p.x;
+                a.y = p.y;
+                c += p;
+            }
             c = (1.0 / 3.0) * c;
             const double r = 0.5 * atoms[0].diameter; // member radius = R1/2 at alpha 0.5
             const double angle = std::atan2(atoms[0].y - c.y, atoms[0].x - c.x);
@@ -137,24 +224,31 @@ int main(int argc, char** argv) try {
     } else {
         throw InputError("unknown scene kind '" + kind + "'");
     }
+    sort_spatially(sim);
     add_walls_around(sim, 0.05);
-    setup_physics(sim, 0.5);
+    setup_physics(sim, mu);
+    if (record) sim.add_compute(std::make_unique<ContactRecorder>(sim));
     sim.run(2000, true, false); // warm-up: springs formed, caches warm
-    std::vector<double> ns;
+    std::vector<double> wall_ns, cpu_ns;
+    const double grain_steps = static_cast<double>(steps) * static_cast<double>(sim.grains.count());
     for (int r = 0; r < repeats; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = cpu_seconds();
         sim.run(steps, false, false);
+        const double cpu = cpu_seconds() - c0;
         const double s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ns.push_back(1e9 * s /
-                     (static_cast<double>(steps) * static_cast<double>(sim.grains.count())));
-        std::cout << fmt::format("repeat {}: {:.1f} ns/grain-step ({} grains, {} steps, {:.3f} s, "
-                                 "{} neighbour builds)\n",
-                                 r + 1, ns.back(), sim.grains.count(), steps, s,
-                                 sim.neighbors.builds);
+        wall_ns.push_back(1e9 * s / grain_steps);
+        cpu_ns.push_back(1e9 * cpu / grain_steps);
+        std::cout << fmt::format("repeat {}: {:.1f} ns/grain-step wall, {:.1f} cpu ({} grains, {} "
+                                 "steps, {} contacts, {} neighbour builds)\n",
+                                 r + 1, wall_ns.back(), cpu_ns.back(), sim.grains.count(), steps,
+                                 sim.contacts.points.size(), sim.neighbors.builds);
     }
-    std::sort(ns.begin(), ns.end());
-    std::cout << fmt::format("median {:.1f} ns/grain-step\n", ns[ns.size() / 2]);
+    std::sort(wall_ns.begin(), wall_ns.end());
+    std::sort(cpu_ns.begin(), cpu_ns.end());
+    std::cout << fmt::format("median {:.1f} ns/grain-step wall, {:.1f} cpu\n",
+                             wall_ns[wall_ns.size() / 2], cpu_ns[cpu_ns.size() / 2]);
     return 0;
 } catch (const std::exception& e) {
     std::cerr << "ERROR: " << e.what() << "\n";
