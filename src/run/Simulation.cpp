@@ -214,7 +214,7 @@ void Simulation::setup() {
         grains.torque[i] = 0.0;
     }
     for (auto& w : box.wall) {
-        w.force = w.shear = w.stiffness_sum = 0.0;
+        w.force = w.shear = w.stiffness_sum = w.damping_sum = 0.0;
         w.contacts = 0;
     }
     ++serial;
@@ -243,7 +243,7 @@ void Simulation::step_once() {
     std::fill(grains.f.begin(), grains.f.begin() + static_cast<std::ptrdiff_t>(n), Vec2{});
     std::fill(grains.torque.begin(), grains.torque.begin() + static_cast<std::ptrdiff_t>(n), 0.0);
     for (auto& w : box.wall) {
-        w.force = w.shear = w.stiffness_sum = 0.0;
+        w.force = w.shear = w.stiffness_sum = w.damping_sum = 0.0;
         w.contacts = 0;
     }
     for (Fix* f : hook_[2]) f->pre_force();

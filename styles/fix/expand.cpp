@@ -72,8 +72,8 @@ public:
             g.size[i] = size;
             g.mass[i] = g.density[i] * s.area * size * size;
             g.inertia[i] = g.density[i] * s.polar_moment * size * size * size * size;
-            // The pair styles read contact radii from the list's bounding radii between rebuilds;
-            // the list itself rebuilds when the growth eats half of its skin.
+            // The pair styles recompute their radii from the sizes each step; the list's copy is
+            // kept current for its readers, and the list rebuilds when growth eats half its skin.
             if (has_bound) bound[i] = size * s.bounding_radius;
         }
     }

@@ -1,26 +1,29 @@
 #pragma once
 // The stress controller of a kinematic wall, shared by fix servo/wall and fix biaxial.
 //
-// Law (PFC's servo, with the gain taken from the wall's own contact stiffness): a wall of length L
-// carrying the normal force F from its contact points of summed normal stiffness K = sum k_n
-// moves OUTWARD (away from the grains) at
-//     u = g (F - S L) / (K dt),      |u| <= vmax,
-// so that in one step it removes the fraction g of the overlap error (F - S L) / K. A wall with no
-// contact (K = 0) moves toward the grains at vmax when S > 0 (stays still when S <= 0).
+// Law (PFC's servo, with the gain taken from the wall's own contacts): a wall of length L carrying
+// the normal force F from contact points of summed normal stiffness K = sum k_n and summed normal
+// viscous coefficient C = sum g_n moves OUTWARD (away from the grains) at
+//     u = g (F - S L) / (K dt + C),      |u| <= vmax,
+// A wall with no contact moves toward the grains at vmax when S > 0 (stays still when S <= 0).
 //
-// Why it is stable (doc/styles/fix/servo_wall.md): with the grains held still, the force error
-// after one step is (1 - g) times the error before, so it decays for 0 < g < 2 and without
-// overshoot for g <= 1; grains that yield make the effective stiffness smaller than K, which only
-// lowers the factor. The wall lags the contact force by dt / g, which acts on the grains touching
-// it as a viscous force of coefficient K dt / g (it removes energy, never adds it).
+// Why it is stable (doc/styles/fix/servo_wall.md): with the grains held still, a wall moving at u
+// for one step changes its force by -(K dt + C) u: K u dt from the springs, C u from the contact
+// damping, which responds to the wall's speed at once. The error after the step is then (1 - g)
+// times the error before: it decays for 0 < g < 2 and without overshoot for g <= 1. Leaving C out
+// (a gain from K alone) overshoots by the factor 1 + C / (K dt) = 1 + 2 zeta sqrt(m/k_n) / dt, ~7
+// at zeta = 0.3, dt = 0.1 sqrt(m/k_n): the wall then chatters at +-vmax. Grains that yield make the
+// effective stiffness smaller than K, which only lowers the factor. The wall lags the contact
+// force, which acts on the grains touching it as a viscous force of coefficient (K dt + C) / g: it
+// removes energy, never adds it.
 //
 // Default maximum speed (default_wall_speed): vmax = 1e-4 <d> sqrt(k_n / <m>), i.e. 1e-4 mean
 // diameters per contact time sqrt(<m>/k_n). A grain hit at that speed takes a contact force
 // k_n h ~ vmax sqrt(<m> k_n) = 1e-4 k_n <d>, a tenth of the mean contact force S <d> of the study
 // (S = sigma0 = k_n / 1000): wall impacts stay small compared to the load being applied.
 //
-// Units (2D, per unit thickness): S and F/L in N/m, F in N/m, k_n and K in N/m, dt in s,
-// u and vmax in m/s.
+// Units (2D, per unit thickness): S and F/L in N/m, F in N/m, k_n and K in N/m, C in N s/m,
+// dt in s, u and vmax in m/s.
 #include "core/Error.h"
 #include "grains/Walls.h"
 #include "run/Simulation.h"
@@ -40,7 +43,7 @@ struct ServoController {
         const Wall& w = box.wall[side];
         if (w.stiffness_sum <= 0.0 || w.contacts == 0) return target > 0.0 ? -vmax : 0.0;
         const double error = w.force - target * box.length(side);
-        const double u = gain * error / (w.stiffness_sum * dt);
+        const double u = gain * error / (w.stiffness_sum * dt + w.damping_sum);
         return std::clamp(u, -vmax, vmax);
     }
 

@@ -316,6 +316,7 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_walls(doub
                 wall.force += cf.fn;
                 wall.shear += cf.ft;
                 wall.stiffness_sum += law.kn;
+                wall.damping_sum += gn;
                 ++wall.contacts;
                 max_overlap = std::max(max_overlap, q.h / bound_[i]);
                 if (q.h > 0.05 * bound_[i]) ++deep_contacts_;
