@@ -17,8 +17,9 @@
 namespace granula::test {
 namespace {
 
-/// Largest |y - y_eq| / A over `steps` steps (stops early past 100 A: still linear, since the
-/// force clamp is reached only near 1000 A / (1 + 2 zeta)).
+/// Largest |y - y_eq| / A over `steps` steps (stops early past 100 A). Unstable = past 50 A:
+/// the growth saturates once the damped force reaches its clamp at zero (95 A for gear3 at
+/// h = 0.5, zeta = 0.5), while stable runs stay below 1.1 A.
 double growth(const std::string& integrator, double h, double zeta, int steps = 10000) {
     Scene s;
     s.box(-10, 10, 0, 10);
@@ -46,7 +47,7 @@ TEST(Stability, CentralDifferenceUndampedThresholdIsTwo) {
         SCOPED_TRACE(integ);
         // Started at rest, Verlet's orbit is A cos(n phi), cos phi = 1 - h^2/2: never above A.
         EXPECT_LT(growth(integ, 1.95, 0.0), 1.0 + 1e-6);
-        EXPECT_GT(growth(integ, 2.05, 0.0), 100.0);
+        EXPECT_GT(growth(integ, 2.05, 0.0), 50.0);
     }
 }
 
@@ -55,16 +56,16 @@ TEST(Stability, CentralDifferenceDampedThreshold) {
     for (const char* integ : {"verlet", "leapfrog"}) {
         SCOPED_TRACE(integ);
         EXPECT_LT(growth(integ, 0.97 * limit, zeta), 1.0 + 1e-6);
-        EXPECT_GT(growth(integ, 1.03 * limit, zeta), 100.0);
+        EXPECT_GT(growth(integ, 1.03 * limit, zeta), 50.0);
     }
 }
 
 TEST(Stability, Gear3Thresholds) {
     EXPECT_LT(growth("gear3", 0.97 * std::sqrt(2.0), 0.0), 1.1);
-    EXPECT_GT(growth("gear3", 1.03 * std::sqrt(2.0), 0.0), 100.0);
+    EXPECT_GT(growth("gear3", 1.03 * std::sqrt(2.0), 0.0), 50.0);
     // Damping taken from the predicted velocity shrinks the region: 0.482 at zeta = 0.5.
     EXPECT_LT(growth("gear3", 0.46, 0.5), 1.1);
-    EXPECT_GT(growth("gear3", 0.50, 0.5), 100.0);
+    EXPECT_GT(growth("gear3", 0.50, 0.5), 50.0);
 }
 
 TEST(Stability, EveryIntegratorIsStableAtATenthOfTheCriticalStep) {
