@@ -42,9 +42,10 @@ TEST(Registry, EveryStyleFileRegistersWhatItDefines) {
         ++files;
         const fs::path file = fs::weakly_canonical(line);
         // A file that registers nothing is a shared base (its header of the same name says so).
-        if (registered.count(file.string()) == 0)
+        if (registered.count(file.string()) == 0) {
             EXPECT_TRUE(fs::exists(fs::path(file).replace_extension(".h")))
                 << file << " registers no name and is not a shared base with a header";
+        }
     }
     EXPECT_GT(files, 20);
 }
