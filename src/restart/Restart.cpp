@@ -101,6 +101,7 @@ void write_dynamics(const Simulation& sim, BinaryWriter& w) {
         w.value(wall.shear);
         w.value<std::int32_t>(wall.contacts);
         w.value(wall.stiffness_sum);
+        w.value(wall.damping_sum);
         w.value<std::uint8_t>(wall.exists ? 1 : 0);
     }
 
@@ -301,6 +302,7 @@ void load_payload(Simulation& sim, const char* data, std::size_t size) {
         r.value(wall.shear);
         wall.contacts = r.value<std::int32_t>();
         r.value(wall.stiffness_sum);
+        r.value(wall.damping_sum);
         wall.exists = r.value<std::uint8_t>() != 0;
     }
 

@@ -20,7 +20,7 @@ class Simulation;
 
 namespace restart {
 
-constexpr std::uint32_t format_version = 1;
+constexpr std::uint32_t format_version = 2; // 2: walls keep their damping sum (servo gain)
 
 /// The file's bytes for the current state.
 std::vector<char> encode(const Simulation& sim);

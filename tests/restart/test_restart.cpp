@@ -344,7 +344,7 @@ TEST(RestartFile, WrongVersionAndNotARestartFile) {
     std::memcpy(bytes.data() + 40, &header, 4);
     const std::string e = refusal(bytes);
     EXPECT_TRUE(contains(e, "format version 99")) << e;
-    EXPECT_TRUE(contains(e, "version 1")) << e;
+    EXPECT_TRUE(contains(e, "version " + std::to_string(restart::format_version))) << e;
 
     const std::string deck_text = "units si\nregion box block 0 1 0 1\n";
     EXPECT_TRUE(
