@@ -5,6 +5,7 @@
 //   granula_bench clump FILE.data [steps] [repeats]   LAMMPS data with molecule ids: trimers
 //   options: --mu M      friction (default 0.5, as the LAMMPS decks; 0 = frictionless path)
 //            --record    also fill the contact table every step (what a compute/dump costs)
+//            --replicate R  discs: tile the periodic packing R x R (scaling: R = 4 is 80,000)
 //            --as-clumps discs through the general clump kernel (what the disc path saves)
 // Prints one line per repeat and a final median line, in wall-clock and in process CPU time:
 // CPU time is what to compare on a shared machine (other processes do not inflate it). Walls
@@ -174,12 +175,15 @@ int main(int argc, char** argv) try {
     std::vector<std::string> positional;
     double mu = 0.5;
     bool record = false, as_clumps = false;
+    int replicate = 1; // discs: tile the periodic packing R x R times (LAMMPS's replicate)
     for (int a = 3; a < argc; ++a) {
         const std::string arg = argv[a];
         if (arg == "--mu" && a + 1 < argc)
             mu = std::atof(argv[++a]);
         else if (arg == "--record")
             record = true;
+        else if (arg == "--replicate" && a + 1 < argc)
+            replicate = std::atoi(argv[++a]);
         else if (arg == "--as-clumps")
             as_clumps = true;
         else
@@ -196,8 +200,12 @@ int main(int argc, char** argv) try {
         // kernel: member refresh and member loops, what the disc path saves.
         if (as_clumps) sim.shapes.add_trimer("unused_trimer", 0.3);
         int tag = 1;
-        for (const Atom& a : read_lammps_data(file, false).atoms)
-            add_grain(sim, {a.x, a.y}, 0.0, disc, 0.5 * a.diameter, tag++);
+        const LammpsData data = read_lammps_data(file, false);
+        for (int ix = 0; ix < replicate; ++ix)
+            for (int iy = 0; iy < replicate; ++iy)
+                for (const Atom& a : data.atoms)
+                    add_grain(sim, {a.x + ix * data.lx, a.y + iy * data.ly}, 0.0, disc,
+                              0.5 * a.diameter, tag++);
     } else if (kind == "clump") {
         // Trimers r = d (alpha 0.5): the molecule's three discs give centre, size and angle.
         const LammpsData data = read_lammps_data(file, true);
