@@ -5,6 +5,8 @@
 // the normal force F from contact points of summed normal stiffness K = sum k_n and summed normal
 // viscous coefficient C = sum g_n moves OUTWARD (away from the grains) at
 //     u = g (F - S L) / (K dt + C),      |u| <= vmax,
+// where |u| <= 10 vmax instead once the wall carries F >= S L / 2 (it then presses on a packing
+// and is no longer impacting loose grains: the larger limit lets it follow a rearranging packing).
 // A wall with no contact moves toward the grains at vmax when S > 0 (stays still when S <= 0).
 //
 // Why it is stable (doc/styles/fix/servo_wall.md): with the grains held still, a wall moving at u
@@ -36,7 +38,10 @@ namespace granula {
 
 struct ServoController {
     double gain = 0.5; ///< fraction of the overlap error removed per step (0 < g <= 1)
-    double vmax = 0.0; ///< largest wall speed [m/s] (> 0)
+    double vmax = 0.0; ///< largest speed of a wall approaching the grains [m/s] (> 0)
+    /// A wall already carrying half its target or more is not impacting loose grains: its speed
+    /// limit is loaded_factor vmax, so that it follows a rearranging packing.
+    double loaded_factor = 10.0;
 
     /// Outward speed of one wall (positive: away from the grains) for target stress S [N/m].
     double outward_speed(const Box& box, int side, double target, double dt) const {
@@ -44,7 +49,8 @@ struct ServoController {
         if (w.stiffness_sum <= 0.0 || w.contacts == 0) return target > 0.0 ? -vmax : 0.0;
         const double error = w.force - target * box.length(side);
         const double u = gain * error / (w.stiffness_sum * dt + w.damping_sum);
-        return std::clamp(u, -vmax, vmax);
+        const double cap = w.force >= 0.5 * target * box.length(side) ? loaded_factor * vmax : vmax;
+        return std::clamp(u, -cap, cap);
     }
 
     /// Velocity along the axis (what Wall::velocity holds) for an outward speed.

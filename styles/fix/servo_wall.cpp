@@ -3,7 +3,8 @@
 // Stress-controlled walls (step 3 of the study's protocol, and the lateral walls of a biaxial
 // test). Each named wall (xlo xhi ylo yhi) moves along its normal so that its stress F / L (the
 // normal force the grains push on it per unit length of wall, N/m) reaches and holds S:
-//     u_out = g (F - S L) / (K dt),   |u_out| <= vmax,   K = sum of k_n over the wall's contacts
+//     u_out = g (F - S L) / (K dt + C),   |u_out| <= vmax (10 vmax once F >= S L / 2),
+// K = sum of k_n and C = sum of the normal viscous coefficients over the wall's contacts
 // (styles/fix/servo_controller.h: the wall removes per step the fraction g of its overlap error,
 // stable for 0 < g < 2, monotone for g <= 1). A wall without contacts moves toward the grains at
 // vmax. The fix sets the walls' velocities; the run loop moves them. When the fix is deleted its
