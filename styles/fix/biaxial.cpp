@@ -3,7 +3,8 @@
 // The study's biaxial test (step 4 of the protocol): the bottom and top walls (ylo, yhi) close at a
 // constant engineering strain rate EDOT (compression positive), each moving inward at EDOT H0 / 2,
 // while the lateral walls (xlo, xhi) are servoed to the constant stress sigma3 = S with the
-// controller of fix servo/wall (styles/fix/servo_controller.h). The rate is given directly
+// controller of fix servo/wall (styles/fix/servo_controller.h), plus its integral term
+// (integral_fraction 0.1). The rate is given directly
 // (`rate EDOT`, 1/s) or through the inertial number (`inertial I`):
 //     I = EDOT sqrt(<m> / sigma3),   <m> the mean grain mass [kg/m]   (Roux's 2D form)
 // evaluated when the fix is first initialised.
@@ -28,6 +29,9 @@ class BiaxialFix : public Fix {
 public:
     BiaxialFix(Simulation& sim, const std::string& id, const std::string& group, const Args& args)
         : Fix(sim, id, group) {
+        // The lateral walls move out steadily as the sample dilates: the integral term removes
+        // the proportional law's steady lag (C / g) u / L (servo_controller.h).
+        controller_.integral_fraction = 0.1;
         const char* usage =
             "fix ID group biaxial rate EDOT | inertial I  sigma3 S [gain G] [vmax V]";
         require_args(args, 4, usage);
@@ -131,6 +135,7 @@ public:
         w.value(rate_set_);
         w.value(target_.value);
         w.value(controller_.vmax);
+        for (double u : controller_.integral) w.value(u);
     }
     void read_state(BinaryReader& r) override {
         r.value(h0_);
@@ -139,6 +144,7 @@ public:
         r.value(rate_set_);
         r.value(target_.value);
         r.value(restored_vmax_);
+        for (double& u : controller_.integral) r.value(u);
     }
 
 private:

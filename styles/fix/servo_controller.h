@@ -31,6 +31,7 @@
 #include "run/Simulation.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -42,13 +43,26 @@ struct ServoController {
     /// A wall already carrying half its target or more is not impacting loose grains: its speed
     /// limit is loaded_factor vmax, so that it follows a rearranging packing.
     double loaded_factor = 10.0;
+    /// Integral gain b (0: none; fix biaxial 0.1): the integral part of each wall's speed grows
+    /// by b g a per step, a = error / (K dt + C), capped at +-vmax; reset when the wall has no
+    /// contact. On a still packing the error then obeys e' = (1 - g) e - I, I' = I + b g e: the
+    /// eigenvalues stay real and inside the unit circle for b g <= g^2 / 4 (b <= 0.125 at g = 0.5);
+    /// a wall moving at a steady speed u then carries no steady error.
+    double integral_fraction = 0.0;
+    std::array<double, 4> integral{}; ///< integral part of each wall's outward speed [m/s]
 
     /// Outward speed of one wall (positive: away from the grains) for target stress S [N/m].
-    double outward_speed(const Box& box, int side, double target, double dt) const {
+    double outward_speed(const Box& box, int side, double target, double dt) {
         const Wall& w = box.wall[side];
-        if (w.stiffness_sum <= 0.0 || w.contacts == 0) return target > 0.0 ? -vmax : 0.0;
+        double& ui = integral[static_cast<std::size_t>(side)];
+        if (w.stiffness_sum <= 0.0 || w.contacts == 0) {
+            ui = 0.0;
+            return target > 0.0 ? -vmax : 0.0;
+        }
         const double error = w.force - target * box.length(side);
-        const double u = gain * error / (w.stiffness_sum * dt + w.damping_sum);
+        const double a = error / (w.stiffness_sum * dt + w.damping_sum);
+        ui = std::clamp(ui + integral_fraction * gain * a, -vmax, vmax);
+        const double u = gain * a + ui;
         const double cap = w.force >= 0.5 * target * box.length(side) ? loaded_factor * vmax : vmax;
         return std::clamp(u, -cap, cap);
     }
@@ -59,7 +73,7 @@ struct ServoController {
     }
 
     /// Sets the wall's velocity for the next step.
-    void drive(Box& box, int side, double target, double dt) const {
+    void drive(Box& box, int side, double target, double dt) {
         box.wall[side].velocity = axis_velocity(side, outward_speed(box, side, target, dt));
     }
 };
