@@ -194,8 +194,8 @@ using DumpRegistry = Registry<DumpFactory>;
     static const bool GRANULA_CONCAT(granula_pair_registered_, __LINE__) =                         \
         ::granula::PairRegistry::instance().add(                                                   \
             name,                                                                                  \
-            [](::granula::Simulation& s, const ::granula::Args& a)                                 \
-                -> std::unique_ptr<::granula::Pair> {                                              \
+            [](::granula::Simulation& s,                                                           \
+               const ::granula::Args& a) -> std::unique_ptr<::granula::Pair> {                     \
                 auto style = std::make_unique<Type>(s, a);                                         \
                 style->style_name = name;                                                          \
                 style->style_args = a;                                                             \
