@@ -38,13 +38,15 @@ void AtomicFile::commit() {
     committed_ = true;
 }
 
-void write_file_atomically(const std::filesystem::path& target, std::string_view content) {
+void write_file_atomically(const std::filesystem::path& target, std::string_view content,
+                           Durability durability) {
     AtomicFile file(target);
     std::FILE* f = std::fopen(file.temp_path().c_str(), "wb");
     if (!f) throw RunError("Cannot open '" + file.temp_path().string() + "' for writing");
     const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
     // fsync before the rename: after a power cut the new name never points at missing data.
-    const bool synced = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+    const bool synced = durability == Durability::process_crash ||
+                        (std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0);
     const bool closed = std::fclose(f) == 0;
     if (!ok || !synced || !closed)
         throw RunError("Cannot write '" + file.temp_path().string() + "'");

@@ -28,7 +28,13 @@ private:
     bool committed_ = false;
 };
 
+/// How far a write must survive: the rename alone already protects against the process dying at
+/// any point (the kernel keeps the data); surviving a power cut needs an fsync first, which costs
+/// milliseconds per file on a virtual disk.
+enum class Durability { process_crash, power_loss };
+
 /// Writes `content` to `target` atomically (temporary file, then rename).
-void write_file_atomically(const std::filesystem::path& target, std::string_view content);
+void write_file_atomically(const std::filesystem::path& target, std::string_view content,
+                           Durability durability = Durability::power_loss);
 
 } // namespace granula

@@ -49,7 +49,7 @@ void PvdCollection::add(long long step, double time, const std::filesystem::path
         *it = std::move(e);
     else
         entries_.push_back(std::move(e));
-    write_file_atomically(path_, text());
+    write_file_atomically(path_, text(), durability);
 }
 
 std::string PvdCollection::text() const {

@@ -3,6 +3,8 @@
 // ParaView plays the series with real time values. The whole file is rewritten atomically after
 // every snapshot (AtomicFile): a run killed at any moment leaves a valid collection listing every
 // snapshot that was completely written.
+#include "output/AtomicFile.h"
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -18,6 +20,9 @@ public:
     };
 
     explicit PvdCollection(std::filesystem::path path) : path_(std::move(path)) {}
+
+    /// fsync each rewrite (power_loss) or rely on the atomic rename alone (process_crash).
+    Durability durability = Durability::power_loss;
 
     /// Adds a snapshot (replacing one of the same step) and rewrites the collection.
     /// `file` is the snapshot's path; it is stored relative to the collection's directory.

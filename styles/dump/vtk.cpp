@@ -31,8 +31,8 @@ namespace granula {
 
 namespace {
 
-constexpr const char* keyword_list =
-    "segments precision compression level pad fields rattlers s2 point_velocity reference every";
+constexpr const char* keyword_list = "segments precision compression level sync pad fields "
+                                     "rattlers s2 point_velocity reference every";
 
 template <class T>
 vtkSmartPointer<vtkAOSDataArrayTemplate<T>> make_array(const char* name, int components,
@@ -106,6 +106,7 @@ VtkDump::VtkDump(Simulation& sim, const std::string& id, const std::string& grou
         name += block_names[b];
         name += ".pvd";
         pvd_.emplace_back(name);
+        pvd_.back().durability = Durability::process_crash; // dump_modify sync yes changes it
     }
     groupbit_ = sim_.groups.bit(group_);
     parse_keywords(args, 2);
@@ -165,6 +166,10 @@ void VtkDump::parse_keywords(const Args& args, std::size_t first) {
                 compressor_ = 0;
             else
                 unknown_keyword(v, "dump vtk compression", "on zlib lz4 off none");
+        } else if (key == "sync") {
+            sync_ = parse_bool(v, "dump vtk sync");
+            for (auto& p : pvd_)
+                p.durability = sync_ ? Durability::power_loss : Durability::process_crash;
         } else if (key == "level") {
             const long long n = parse_int(v, "dump vtk level");
             if (n < 1 || n > 9) throw InputError("dump vtk level '" + v + "' must be 1-9");
@@ -614,11 +619,14 @@ void VtkDump::write_piece(vtkPolyData& data, const std::filesystem::path& path) 
     if (ok != 1 || code != vtkErrorCode::NoError)
         throw RunError("dump vtk: cannot write '" + path.string() +
                        "': " + vtkErrorCode::GetStringFromErrorCode(code));
-    // On disk before the rename, so that after a power cut the series never names a hollow file.
-    const int fd = ::open(file.temp_path().c_str(), O_RDONLY);
-    if (fd >= 0) {
-        ::fsync(fd);
-        ::close(fd);
+    // With `sync yes`, on disk before the rename, so that after a power cut the series never
+    // names a hollow file. Without it, the rename alone keeps a killed run's series whole.
+    if (sync_) {
+        const int fd = ::open(file.temp_path().c_str(), O_RDONLY);
+        if (fd >= 0) {
+            ::fsync(fd);
+            ::close(fd);
+        }
     }
     file.commit();
 }

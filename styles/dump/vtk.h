@@ -105,6 +105,7 @@ private:
     bool float64_ = false;
     int compressor_ = 1; ///< 0 none, 1 zlib, 2 lz4
     int level_ = 1;
+    bool sync_ = false; ///< dump_modify sync: fsync every file before its rename
     bool point_velocity_ = false;
     bool reset_reference_ = false;
     std::array<bool, block_count> fields_{true, true, true, false};
