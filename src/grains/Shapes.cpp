@@ -230,10 +230,14 @@ int Shapes::add_hexagon(const std::string& name, double alpha) {
                          "[0.1340, 0.5], got " +
                          std::to_string(alpha));
     const double beta = pi / 3.0 - std::acos(std::clamp(1.0 - alpha, -1.0, 1.0));
+    // Just below alpha = 0.5 the short edges (2 sin beta) fall under add_polygon's degenerate-edge
+    // limit (1e-6 of the radius): the shape is then the triangle, whose area is 3 sqrt(3) (0.5 -
+    // alpha) < 2e-6 below the near-hexagon's.
+    const bool triangle = 2.0 * std::sin(beta) < 1e-6;
     std::vector<Vec2> v;
     for (int k = 0; k < 3; ++k) {
         const double c = 2.0 * pi * k / 3.0;
-        if (beta > 1e-9) {
+        if (!triangle) {
             v.push_back({std::cos(c - beta), std::sin(c - beta)});
             v.push_back({std::cos(c + beta), std::sin(c + beta)});
         } else {

@@ -194,6 +194,24 @@ TEST(HexagonShape, VerticesOnTheExCircleAtTheModelAnglesCcwConvexCentred) {
     }
 }
 
+TEST(HexagonShape, AlphaJustBelowHalfIsTheTriangleNotADegenerateHexagon) {
+    // Its short edges (2 sin beta ~ 1e-7) are below add_polygon's degenerate-edge limit: the
+    // shape must be accepted, as the triangle. The triangle's area is below the near-hexagon's by
+    // dA/dalpha (0.5 - alpha) = 3 sqrt(3) (0.5 - alpha) to first order (the long edges move out
+    // as the corners are cut on the circle), the polar moment by less: both bounded by 6 (0.5 - a).
+    for (const double alpha : {0.5 - 1e-7, 0.5 - 1e-8, 0.5 - 1e-9}) {
+        SCOPED_TRACE(label(alpha));
+        Shapes shapes;
+        const int row = shapes.add_hexagon("near_triangle", alpha);
+        const ShapeInfo& s = shapes[static_cast<std::size_t>(row)];
+        const Closed c = closed_form(alpha);
+        EXPECT_EQ(s.count, 3);
+        EXPECT_NEAR(s.area, c.area, 6.0 * (0.5 - alpha));
+        EXPECT_LT(s.area, c.area);
+        EXPECT_NEAR(s.polar_moment, c.polar, 6.0 * (0.5 - alpha));
+    }
+}
+
 TEST(HexagonShape, OutOfRangeAlphaIsAnInputErrorNamingTheShape) {
     for (const double alpha : {0.1, 0.6}) {
         SCOPED_TRACE(label(alpha));
