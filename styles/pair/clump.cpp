@@ -1,5 +1,6 @@
 #include "styles/pair/clump.h"
 
+#include "contact/PairForces.h"
 #include "core/Binary.h"
 #include "grains/Orientation.h"
 #include "run/Simulation.h"
@@ -99,24 +100,6 @@ void ClumpPair::select_wall_candidates() {
     wall_selection_build_ = nl.builds;
 }
 
-namespace {
-
-// Accumulates the force F (on j) at point x on grains i and j.
-inline void apply(Grains& g, int i, int j, Vec2 x, Vec2 F) {
-    g.f[i] -= F;
-    g.f[j] += F;
-    g.torque[i] -= cross(x - g.x[i], F);
-    g.torque[j] += cross(x - g.x[j], F);
-}
-
-inline double pair_mu(const Grains& g, int i, int j, double mu, bool override_on) {
-    if (!override_on) return mu;
-    const double mi = g.mu[i] >= 0 ? g.mu[i] : mu, mj = g.mu[j] >= 0 ? g.mu[j] : mu;
-    return std::min(mi, mj);
-}
-
-} // namespace
-
 template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_grains(double spring_dt) {
     Grains& g = sim_.grains;
     const NeighborList& nl = sim_.neighbors;
@@ -145,7 +128,7 @@ template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_grains
                     gn = sqrt_kn2 * std::sqrt(g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]));
                 return gn;
             };
-            if constexpr (Friction) point_law.mu = pair_mu(g, i, j, law.mu, mu_override_);
+            if constexpr (Friction) point_law.mu = pair_friction(g, i, j, law.mu, mu_override_);
             const std::size_t table_start = table.size();
             int points = 0;
 
@@ -166,7 +149,7 @@ template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_grains
                     contact_force(point_law, h, nrm, vrel, damping(), xi_t, dt, Friction);
                 if constexpr (Friction) history_.store(p, Spring{feature, xi_t, {}});
                 const Vec2 F = cf.fn * nrm + cf.ft * perp(nrm);
-                apply(g, i, j, x, F);
+                apply_pair_force(g, i, j, x, F);
                 // Compare before dividing: the ratio is needed only when it is a new maximum.
                 const double rmin = std::min(ra, rb);
                 if (h > max_overlap * rmin) max_overlap = h / rmin;

@@ -1,5 +1,6 @@
 #include "styles/pair/polygon_shadow.h"
 
+#include "contact/PairForces.h"
 #include "core/Binary.h"
 #include "run/Simulation.h"
 
@@ -13,20 +14,6 @@ namespace {
 
 constexpr const char* style_name = "polygon/shadow";
 constexpr std::uint32_t state_magic = 0x50534831u; // "PSH1": guards against a foreign buffer
-
-// Accumulates the force F (on j) at point x on grains i and j.
-inline void apply(Grains& g, int i, int j, Vec2 x, Vec2 F) {
-    g.f[i] -= F;
-    g.f[j] += F;
-    g.torque[i] -= cross(x - g.x[i], F);
-    g.torque[j] += cross(x - g.x[j], F);
-}
-
-inline double pair_mu(const Grains& g, int i, int j, double mu, bool override_on) {
-    if (!override_on) return mu;
-    const double mi = g.mu[i] >= 0 ? g.mu[i] : mu, mj = g.mu[j] >= 0 ? g.mu[j] : mu;
-    return std::min(mi, mj);
-}
 
 /// Body-frame coordinates of world point x in a grain at c with rotation (cos, sin).
 inline Vec2 to_body(Vec2 x, Vec2 c, Vec2 rot) {
@@ -235,7 +222,7 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
             const double gn = damp * std::sqrt(meff);
             const double rmin = std::min(bound_[i], bound_[j]);
             if constexpr (Friction) {
-                point_law.mu = pair_mu(g, i, j, law.mu, mu_override_);
+                point_law.mu = pair_friction(g, i, j, law.mu, mu_override_);
                 for (int k = 0; k < count; ++k) body[k] = to_body(pts[k].x, g.x[i], rotation_[i]);
                 springs_created_ += match_springs(history_.previous(p), pts, count, body,
                                                   std::min(match_tol_[i], match_tol_[j]), xi);
@@ -248,7 +235,7 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                 const ContactForce cf =
                     contact_force(point_law, q.h, q.n, vrel, gn, xi[k], spring_dt, Friction);
                 if constexpr (Friction) history_.store(p, Spring{q.id, xi[k], body[k]});
-                apply(g, i, j, q.x, cf.fn * q.n + cf.ft * perp(q.n));
+                apply_pair_force(g, i, j, q.x, cf.fn * q.n + cf.ft * perp(q.n));
                 max_overlap = std::max(max_overlap, q.h / rmin);
                 if (q.fallback || q.h > 0.05 * rmin) ++deep_contacts_;
                 if constexpr (Record)
