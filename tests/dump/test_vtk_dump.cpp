@@ -6,6 +6,7 @@
 #include "styles/compute/s2.h"
 #include "styles/dump/vtk.h"
 #include "support/Scene.h"
+#include "support/TempDir.h"
 
 #include <gtest/gtest.h>
 
@@ -32,20 +33,6 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double pi = std::numbers::pi;
-
-/// A fresh directory per test, removed at the end.
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path = fs::path(::testing::TempDir()) /
-               (std::string("granula_vtk_") + info->test_suite_name() + "_" + info->name());
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~TempDir() { fs::remove_all(path); }
-    std::string file(const std::string& name) const { return (path / name).string(); }
-};
 
 VtkDump& add_vtk_dump(Scene& s, const std::string& args, const std::string& group = "all") {
     auto dump = DumpRegistry::instance().get("vtk", "dump style")(s.sim, "d", group, words(args));

@@ -6,6 +6,7 @@
 #include "output/Output.h"
 #include "restart/Restart.h"
 #include "run/Simulation.h"
+#include "support/TempDir.h"
 
 #include <gtest/gtest.h>
 
@@ -23,6 +24,7 @@ namespace granula {
 namespace {
 
 namespace fs = std::filesystem;
+using test::TempDir;
 
 struct Deck {
     Output out;
@@ -45,17 +47,6 @@ struct Deck {
         }
         return "no error";
     }
-};
-
-struct TempDir {
-    fs::path path;
-    explicit TempDir(const std::string& name) {
-        path = fs::temp_directory_path() /
-               ("granula-failure-" + std::to_string(::getpid()) + "-" + name);
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~TempDir() { fs::remove_all(path); }
 };
 
 /// Trimers falling on the floor; kn = 1e5 N/m gives sqrt(m_min/k_n) ~ 2e-4 s for these grains.

@@ -8,6 +8,7 @@
 #include "restart/Restart.h"
 #include "run/Simulation.h"
 #include "styles/pair/clump.h"
+#include "support/TempDir.h"
 
 #include <gtest/gtest.h>
 
@@ -22,6 +23,7 @@ namespace granula {
 namespace {
 
 namespace fs = std::filesystem;
+using test::TempDir;
 
 struct Deck {
     Output out;
@@ -49,19 +51,6 @@ struct Deck {
         }
         return "no error";
     }
-};
-
-/// A scratch directory removed at the end of the test.
-struct TempDir {
-    fs::path path;
-    explicit TempDir(const std::string& name) {
-        path = fs::temp_directory_path() /
-               ("granula-restart-" + std::to_string(::getpid()) + "-" + name);
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~TempDir() { fs::remove_all(path); }
-    std::string operator/(const std::string& file) const { return (path / file).string(); }
 };
 
 /// Frictional trimers falling under gravity in a box: contacts, springs, wall contacts and
