@@ -3,15 +3,19 @@
 //
 //   granula_bench disc  FILE.data [steps] [repeats]   LAMMPS sphere data (periodic box): discs
 //   granula_bench clump FILE.data [steps] [repeats]   LAMMPS data with molecule ids: trimers
+//   granula_bench hex   FILE.data [steps] [repeats]   Granula data (write_data): polygons, in the
+//                       box of walls they were packed in (tools/bench/prepare_hex_data)
 //   options: --mu M      friction (default 0.5, as the LAMMPS decks; 0 = frictionless path)
 //            --record    also fill the contact table every step (what a compute/dump costs)
 //            --replicate R  discs: tile the periodic packing R x R (scaling: R = 4 is 80,000)
 //            --as-clumps discs through the general clump kernel (what the disc path saves)
+//            --normal edge|common  hex: the polygon force direction (default edge)
 // Prints one line per repeat and a final median line, in wall-clock and in process CPU time:
 // CPU time is what to compare on a shared machine (other processes do not inflate it). Walls
 // replace the periodic sides: they sit just outside the packing, fixed.
 #include "api/Style.h"
 #include "grains/Random.h"
+#include "input/Interpreter.h"
 #include "output/Output.h"
 #include "run/Simulation.h"
 
@@ -24,6 +28,7 @@
 #include <iostream>
 #include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 
 using namespace granula;
@@ -163,11 +168,47 @@ void setup_physics(Simulation& sim, double mu) {
     sim.dt = 0.1 * std::sqrt(sim.min_grain_mass() / 1000.0);
 }
 
+/// The polygon scene: the packing read with the deck's own read_data, the LAMMPS decks' law.
+void setup_polygons(Interpreter& in, const std::string& file, double mu,
+                    const std::string& normal) {
+    in.one("read_data " + file);
+    in.one("pair_style polygon/shadow");
+    // zeta 0.2 of critical per point, as the disc and clump scenes (LAMMPS's m_eff-scaled gamma).
+    in.one(fmt::format("pair_coeff * * kn 1000 ktkn 1 mu {} damping 0.2 normal {}", mu, normal));
+    in.one("neighbor 0.3");
+    in.one("fix nve all verlet");
+    in.one("timestep 0.1 critical");
+}
+
+/// Contact points, pairs in contact and edge-edge pairs of the scene now (one recorded step).
+struct ContactCount {
+    std::size_t points = 0, pairs = 0, edge_edge_pairs = 0, wall_points = 0;
+};
+
+ContactCount count_contacts(Simulation& sim) {
+    sim.add_compute(std::make_unique<ContactRecorder>(sim));
+    sim.run(1, true, false);
+    ContactCount c;
+    std::set<std::pair<int, int>> pairs, ee;
+    for (const ContactPoint& p : sim.contacts.points) {
+        if (p.with_wall()) {
+            ++c.wall_points;
+            continue;
+        }
+        ++c.points;
+        pairs.insert({p.i, p.j});
+        if (p.type == ContactType::edge_edge) ee.insert({p.i, p.j});
+    }
+    c.pairs = pairs.size();
+    c.edge_edge_pairs = ee.size();
+    return c;
+}
+
 } // namespace
 
 int main(int argc, char** argv) try {
     if (argc < 3) {
-        std::cerr << "usage: granula_bench disc|clump FILE.data [steps] [repeats]\n";
+        std::cerr << "usage: granula_bench disc|clump|hex FILE.data [steps] [repeats]\n";
         return 2;
     }
     const std::string kind = argv[1];
@@ -175,6 +216,7 @@ int main(int argc, char** argv) try {
     std::vector<std::string> positional;
     double mu = 0.5;
     bool record = false, as_clumps = false;
+    std::string normal = "edge";
     int replicate = 1; // discs: tile the periodic packing R x R times (LAMMPS's replicate)
     for (int a = 3; a < argc; ++a) {
         const std::string arg = argv[a];
@@ -186,6 +228,8 @@ int main(int argc, char** argv) try {
             replicate = std::atoi(argv[++a]);
         else if (arg == "--as-clumps")
             as_clumps = true;
+        else if (arg == "--normal" && a + 1 < argc)
+            normal = argv[++a];
         else
             positional.push_back(arg);
     }
@@ -193,8 +237,11 @@ int main(int argc, char** argv) try {
     const int repeats = positional.size() > 1 ? std::atoi(positional[1].c_str()) : 3;
     Output out;
     out.set_screen("none");
-    Simulation sim(out);
-    if (kind == "disc") {
+    Interpreter in(out);
+    Simulation& sim = in.sim();
+    if (kind == "hex") {
+        setup_polygons(in, file, mu, normal);
+    } else if (kind == "disc") {
         const int disc = sim.shapes.add_disc("disc");
         // An (unused) clump shape in the table sends every disc through the general clump
         // kernel: member refresh and member loops, what the disc path saves.
@@ -232,9 +279,11 @@ int main(int argc, char** argv) try {
     } else {
         throw InputError("unknown scene kind '" + kind + "'");
     }
-    sort_spatially(sim);
-    add_walls_around(sim, 0.05);
-    setup_physics(sim, mu);
+    if (kind != "hex") { // the polygon packing is already in serpentine cell order, in its box
+        sort_spatially(sim);
+        add_walls_around(sim, 0.05);
+        setup_physics(sim, mu);
+    }
     if (record) sim.add_compute(std::make_unique<ContactRecorder>(sim));
     sim.run(2000, true, false); // warm-up: springs formed, caches warm
     std::vector<double> wall_ns, cpu_ns;
@@ -252,6 +301,14 @@ int main(int argc, char** argv) try {
                                  "steps, {} contacts, {} neighbour builds)\n",
                                  r + 1, wall_ns.back(), cpu_ns.back(), sim.grains.count(), steps,
                                  sim.contacts.points.size(), sim.neighbors.builds);
+    }
+    if (kind == "hex") {
+        const ContactCount c = count_contacts(sim);
+        std::cout << fmt::format("contacts: {} grain-grain points in {} pairs ({} edge-edge), {} "
+                                 "wall points, z = {:.3f}\n",
+                                 c.points, c.pairs, c.edge_edge_pairs, c.wall_points,
+                                 2.0 * static_cast<double>(c.pairs) /
+                                     static_cast<double>(sim.grains.count()));
     }
     std::sort(wall_ns.begin(), wall_ns.end());
     std::sort(cpu_ns.begin(), cpu_ns.end());
