@@ -21,6 +21,7 @@ set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
 find_package(fmt REQUIRED)
+find_package(Threads REQUIRED) # dump vtk's background writer
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel IOXML
              FiltersCore FiltersGeometry)
 
@@ -55,7 +56,7 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/src/grains/Orientation.cpp
 # never drops a registration: every object goes into every executable that uses them.
 file(GLOB_RECURSE GRANULA_STYLE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/styles/*.cpp)
 add_library(granula_styles OBJECT ${GRANULA_STYLE_SOURCES})
-target_link_libraries(granula_styles PUBLIC granula_core ${VTK_LIBRARIES})
+target_link_libraries(granula_styles PUBLIC granula_core ${VTK_LIBRARIES} Threads::Threads)
 set_target_properties(granula_styles PROPERTIES NO_SYSTEM_FROM_IMPORTED OFF)
 # The list of style files, so a test can check that each one registered a name.
 string(REPLACE ";" "\n" GRANULA_STYLE_LIST "${GRANULA_STYLE_SOURCES}")

@@ -163,6 +163,9 @@ public:
     virtual bool needs_contacts() const { return false; }
     /// Writes one snapshot of the current step.
     virtual void write() = 0;
+    /// Waits for output still being written in the background and throws its error; the run
+    /// calls it at its end, on a stop and before saving a failed state.
+    virtual void finish() {}
     /// dump_modify ID keyword value ...
     virtual void modify(const Args& args);
     const std::string& id() const { return id_; }

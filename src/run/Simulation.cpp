@@ -264,11 +264,13 @@ void Simulation::check_state_or_save() {
         std::string saved;
         try {
             saved = restart::write_emergency(*this, "failed");
-            for (auto& d : dumps)
+            for (auto& d : dumps) {
                 if (d->last_written != step) {
                     d->write();
                     d->last_written = step;
                 }
+                d->finish();
+            }
         } catch (const std::exception& inner) {
             saved += std::string(saved.empty() ? "" : "; ") + "saving failed: " + inner.what();
         }
@@ -279,12 +281,21 @@ void Simulation::check_state_or_save() {
 void Simulation::stop_on_signal(int signal) {
     signals::clear_stop();
     if (thermo.last_step != step) thermo.line(*this);
+    // Snapshots still being written complete before the exit; their failure joins the message.
+    std::string unwritten;
+    for (auto& d : dumps) {
+        try {
+            d->finish();
+        } catch (const std::exception& e) {
+            unwritten += std::string("; ") + e.what();
+        }
+    }
     const std::string saved = restart::write_emergency(*this, "signal");
     out.both(fmt::format("Run interrupted by {} after step {}: restart file {} written\n",
                          signals::name(signal), step, saved));
     out.flush();
-    throw RunError(fmt::format("Interrupted by {} at step {}; continue with 'read_restart {}'",
-                               signals::name(signal), step, saved));
+    throw RunError(fmt::format("Interrupted by {} at step {}; continue with 'read_restart {}'{}",
+                               signals::name(signal), step, saved, unwritten));
 }
 
 void Simulation::output_step() {
@@ -394,6 +405,7 @@ void Simulation::run(long long n, bool pre, bool post) {
         progress.update(step, out);
         if (const int signal = signals::pending_stop()) stop_on_signal(signal);
     }
+    for (auto& d : dumps) d->finish(); // the run's files are whole when it returns
     if (thermo.last_step != step) thermo.line(*this);
     const double seconds = progress.elapsed();
     const long long steps = step - run_first;

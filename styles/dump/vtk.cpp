@@ -23,6 +23,10 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
+#include <system_error>
+
+#include <csignal>
+#include <pthread.h>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -31,8 +35,8 @@ namespace granula {
 
 namespace {
 
-constexpr const char* keyword_list = "segments precision compression level sync pad fields "
-                                     "rattlers s2 point_velocity reference every";
+constexpr const char* keyword_list = "segments precision compression level sync async pad "
+                                     "fields rattlers s2 point_velocity reference every";
 
 template <class T>
 vtkSmartPointer<vtkAOSDataArrayTemplate<T>> make_array(const char* name, int components,
@@ -44,17 +48,10 @@ vtkSmartPointer<vtkAOSDataArrayTemplate<T>> make_array(const char* name, int com
     return a;
 }
 
-/// Cells from CSR offsets and connectivity, handed over to VTK without a copy per cell.
-vtkSmartPointer<vtkCellArray> make_cells(const std::vector<vtkIdType>& offsets,
-                                         const std::vector<vtkIdType>& connectivity) {
-    auto off = vtkSmartPointer<vtkIdTypeArray>::New();
-    off->SetNumberOfTuples(static_cast<vtkIdType>(offsets.size()));
-    std::copy(offsets.begin(), offsets.end(), off->GetPointer(0));
-    auto conn = vtkSmartPointer<vtkIdTypeArray>::New();
-    conn->SetNumberOfTuples(static_cast<vtkIdType>(connectivity.size()));
-    std::copy(connectivity.begin(), connectivity.end(), conn->GetPointer(0));
+/// Cells from CSR offsets and connectivity (vtkIdTypeArray: VTK keeps them without a copy).
+vtkSmartPointer<vtkCellArray> make_cells(vtkIdTypeArray* offsets, vtkIdTypeArray* connectivity) {
     auto cells = vtkSmartPointer<vtkCellArray>::New();
-    cells->SetData(off, conn);
+    cells->SetData(offsets, connectivity);
     return cells;
 }
 
@@ -112,9 +109,15 @@ VtkDump::VtkDump(Simulation& sim, const std::string& id, const std::string& grou
     parse_keywords(args, 2);
 }
 
-VtkDump::~VtkDump() = default;
+VtkDump::~VtkDump() {
+    // undump, clear, an error unwinding the deck, program exit: the snapshot in flight is
+    // completed first, so no file is left half-written by a thread cut short.
+    if (writer_.joinable()) writer_.join();
+    if (!writer_error_.empty()) sim_.out.warning(writer_error_);
+}
 
 void VtkDump::modify(const Args& args) {
+    finish(); // the writer reads the settings
     parse_keywords(args, 0);
 }
 
@@ -166,6 +169,8 @@ void VtkDump::parse_keywords(const Args& args, std::size_t first) {
                 compressor_ = 0;
             else
                 unknown_keyword(v, "dump vtk compression", "on zlib lz4 off none");
+        } else if (key == "async") {
+            async_ = parse_bool(v, "dump vtk async");
         } else if (key == "sync") {
             sync_ = parse_bool(v, "dump vtk sync");
             for (auto& p : pvd_)
@@ -216,6 +221,7 @@ void VtkDump::parse_keywords(const Args& args, std::size_t first) {
 }
 
 void VtkDump::init() {
+    finish(); // a failed snapshot is reported before the next run at the latest
     groupbit_ = sim_.groups.bit(group_);
     s2_ = nullptr;
     if (!s2_id_.empty()) {
@@ -282,6 +288,33 @@ void VtkDump::add_time(vtkPolyData& out) const {
     out.GetFieldData()->AddArray(step);
 }
 
+template <class ArrayT>
+vtkSmartPointer<ArrayT> VtkDump::pooled(const char* name, int components, std::size_t tuples) {
+    using Value = typename ArrayT::ValueType;
+    if (pool_used_ == pool_.size()) pool_.emplace_back();
+    std::vector<std::byte>& memory = pool_[pool_used_++];
+    const std::size_t values = static_cast<std::size_t>(components) * tuples;
+    // Never empty, so that an array of no tuples still has a valid pointer.
+    if (memory.size() < std::max<std::size_t>(values * sizeof(Value), 16))
+        memory.resize(std::max<std::size_t>(values * sizeof(Value), 16));
+    auto a = vtkSmartPointer<ArrayT>::New();
+    if (name) a->SetName(name);
+    a->SetNumberOfComponents(components);
+    a->SetArray(reinterpret_cast<Value*>(memory.data()), static_cast<vtkIdType>(values),
+                /*save: the pool owns the memory*/ 1);
+    return a;
+}
+
+template <class T>
+vtkSmartPointer<vtkAOSDataArrayTemplate<T>> VtkDump::pooled_array(const char* name, int components,
+                                                                  vtkIdType tuples) {
+    return pooled<vtkAOSDataArrayTemplate<T>>(name, components, static_cast<std::size_t>(tuples));
+}
+
+vtkSmartPointer<vtkIdTypeArray> VtkDump::pooled_ids(std::size_t values) {
+    return pooled<vtkIdTypeArray>(nullptr, 1, values);
+}
+
 vtkSmartPointer<vtkPolyData> VtkDump::build(Block b) {
     // Shapes defined after the last run must not meet a stale cache.
     if (outlines_.size() > sim_.shapes.count()) outlines_.clear(), outline_segments_.clear();
@@ -318,11 +351,14 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::grains_data() {
         }
     const auto ncells = static_cast<vtkIdType>(rows.size());
 
-    auto points = make_array<Real>("Points", 3, static_cast<vtkIdType>(npoints));
+    auto points = pooled_array<Real>("Points", 3, static_cast<vtkIdType>(npoints));
     auto point_v = point_velocity_
-                       ? make_array<Real>("velocity", 3, static_cast<vtkIdType>(npoints))
+                       ? pooled_array<Real>("velocity", 3, static_cast<vtkIdType>(npoints))
                        : nullptr;
-    std::vector<vtkIdType> offsets(rows.size() + 1, 0), connectivity(npoints);
+    auto offset_array = pooled_ids(rows.size() + 1), connectivity_array = pooled_ids(npoints);
+    vtkIdType* offsets = offset_array->GetPointer(0);
+    vtkIdType* connectivity = connectivity_array->GetPointer(0);
+    offsets[0] = 0;
     Real* p = points->GetPointer(0);
     Real* pv = point_v ? point_v->GetPointer(0) : nullptr;
     std::size_t k = 0;
@@ -351,13 +387,13 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::grains_data() {
         reference_theta_.resize(static_cast<std::size_t>(max_tag) + 1,
                                 std::numeric_limits<double>::quiet_NaN());
 
-    auto id = make_array<int>("id", 1, ncells);
-    auto shape = make_array<int>("shape", 1, ncells);
-    auto alpha = make_array<Real>("alpha", 1, ncells);
-    auto size = make_array<Real>("size", 1, ncells);
-    auto velocity = make_array<Real>("velocity", 3, ncells);
-    auto omega = make_array<Real>("angular_velocity", 1, ncells);
-    auto rotation = make_array<Real>("rotation", 1, ncells);
+    auto id = pooled_array<int>("id", 1, ncells);
+    auto shape = pooled_array<int>("shape", 1, ncells);
+    auto alpha = pooled_array<Real>("alpha", 1, ncells);
+    auto size = pooled_array<Real>("size", 1, ncells);
+    auto velocity = pooled_array<Real>("velocity", 3, ncells);
+    auto omega = pooled_array<Real>("angular_velocity", 1, ncells);
+    auto rotation = pooled_array<Real>("rotation", 1, ncells);
     for (std::size_t c = 0; c < rows.size(); ++c) {
         const std::size_t i = rows[c];
         const auto cell = static_cast<vtkIdType>(c);
@@ -379,7 +415,7 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::grains_data() {
     auto pts = vtkSmartPointer<vtkPoints>::New();
     pts->SetData(points);
     data->SetPoints(pts);
-    data->SetPolys(make_cells(offsets, connectivity));
+    data->SetPolys(make_cells(offset_array, connectivity_array));
     vtkCellData* cd = data->GetCellData();
     cd->AddArray(id);
     cd->AddArray(shape);
@@ -395,13 +431,13 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::grains_data() {
             ++count[static_cast<std::size_t>(cp.i)];
             if (cp.j >= 0) ++count[static_cast<std::size_t>(cp.j)];
         }
-        auto contacts = make_array<int>("contacts", 1, ncells);
+        auto contacts = pooled_array<int>("contacts", 1, ncells);
         for (std::size_t c = 0; c < rows.size(); ++c)
             contacts->SetValue(static_cast<vtkIdType>(c), count[rows[c]]);
         cd->AddArray(contacts);
         if (rattlers_) {
             const auto& flags = rattlers_->rattler_flags();
-            auto rattler = make_array<unsigned char>("rattler", 1, ncells);
+            auto rattler = pooled_array<unsigned char>("rattler", 1, ncells);
             for (std::size_t c = 0; c < rows.size(); ++c)
                 rattler->SetValue(static_cast<vtkIdType>(c), flags[rows[c]]);
             cd->AddArray(rattler);
@@ -437,21 +473,25 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::contacts_data() {
     // grain centre shared by several contacts: ParaView's Tube filter then sizes each contact by
     // its own force, with no Cell Data to Point Data step.
     const auto ncells = static_cast<vtkIdType>(selected.size());
-    auto points = make_array<Real>("Points", 3, 2 * ncells);
-    auto point_fn = make_array<Real>("fn", 1, 2 * ncells);
+    auto points = pooled_array<Real>("Points", 3, 2 * ncells);
+    auto point_fn = pooled_array<Real>("fn", 1, 2 * ncells);
     Real* p = points->GetPointer(0);
-    std::vector<vtkIdType> offsets(selected.size() + 1), connectivity(2 * selected.size());
-    auto fn = make_array<Real>("fn", 1, ncells);
-    auto ft = make_array<Real>("ft", 1, ncells);
-    auto force = make_array<Real>("force", 3, ncells);
-    auto normal = make_array<Real>("normal", 3, ncells);
-    auto overlap = make_array<Real>("overlap", 1, ncells);
-    auto type = make_array<unsigned char>("type", 1, ncells);
-    auto cls = make_array<unsigned char>("class", 1, ncells);
-    auto sliding = make_array<unsigned char>("sliding", 1, ncells);
-    auto id1 = make_array<int>("id1", 1, ncells);
-    auto id2 = make_array<int>("id2", 1, ncells);
-    auto wall = make_array<int>("wall", 1, ncells);
+    auto offset_array = pooled_ids(selected.size() + 1),
+         connectivity_array = pooled_ids(2 * selected.size());
+    vtkIdType* offsets = offset_array->GetPointer(0);
+    vtkIdType* connectivity = connectivity_array->GetPointer(0);
+    offsets[0] = 0;
+    auto fn = pooled_array<Real>("fn", 1, ncells);
+    auto ft = pooled_array<Real>("ft", 1, ncells);
+    auto force = pooled_array<Real>("force", 3, ncells);
+    auto normal = pooled_array<Real>("normal", 3, ncells);
+    auto overlap = pooled_array<Real>("overlap", 1, ncells);
+    auto type = pooled_array<unsigned char>("type", 1, ncells);
+    auto cls = pooled_array<unsigned char>("class", 1, ncells);
+    auto sliding = pooled_array<unsigned char>("sliding", 1, ncells);
+    auto id1 = pooled_array<int>("id1", 1, ncells);
+    auto id2 = pooled_array<int>("id2", 1, ncells);
+    auto wall = pooled_array<int>("wall", 1, ncells);
     for (std::size_t c = 0; c < selected.size(); ++c) {
         const ContactPoint& cp = *selected[c];
         const auto cell = static_cast<vtkIdType>(c);
@@ -489,7 +529,7 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::contacts_data() {
     auto pts = vtkSmartPointer<vtkPoints>::New();
     pts->SetData(points);
     data->SetPoints(pts);
-    data->SetLines(make_cells(offsets, connectivity));
+    data->SetLines(make_cells(offset_array, connectivity_array));
     vtkCellData* cd = data->GetCellData();
     for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
              fn, ft, force, normal, overlap, type, cls, sliding, id1, id2, wall})
@@ -505,15 +545,19 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::walls_data() {
         for (int s = 0; s < 4; ++s)
             if (box.wall[s].exists) sides.push_back(s);
     const auto ncells = static_cast<vtkIdType>(sides.size());
-    auto points = make_array<Real>("Points", 3, 2 * ncells);
-    std::vector<vtkIdType> offsets(sides.size() + 1), connectivity(2 * sides.size());
-    auto side = make_array<int>("side", 1, ncells);
-    auto force = make_array<Real>("force", 1, ncells);
-    auto shear = make_array<Real>("shear", 1, ncells);
-    auto stress = make_array<Real>("stress", 1, ncells);
-    auto velocity = make_array<Real>("velocity", 1, ncells);
-    auto normal = make_array<Real>("normal", 3, ncells);
-    auto contacts = make_array<int>("contacts", 1, ncells);
+    auto points = pooled_array<Real>("Points", 3, 2 * ncells);
+    auto offset_array = pooled_ids(sides.size() + 1),
+         connectivity_array = pooled_ids(2 * sides.size());
+    vtkIdType* offsets = offset_array->GetPointer(0);
+    vtkIdType* connectivity = connectivity_array->GetPointer(0);
+    offsets[0] = 0;
+    auto side = pooled_array<int>("side", 1, ncells);
+    auto force = pooled_array<Real>("force", 1, ncells);
+    auto shear = pooled_array<Real>("shear", 1, ncells);
+    auto stress = pooled_array<Real>("stress", 1, ncells);
+    auto velocity = pooled_array<Real>("velocity", 1, ncells);
+    auto normal = pooled_array<Real>("normal", 3, ncells);
+    auto contacts = pooled_array<int>("contacts", 1, ncells);
     const double x0 = box.wall[xlo].position, x1 = box.wall[xhi].position;
     const double y0 = box.wall[ylo].position, y1 = box.wall[yhi].position;
     for (std::size_t c = 0; c < sides.size(); ++c) {
@@ -547,7 +591,7 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::walls_data() {
     auto pts = vtkSmartPointer<vtkPoints>::New();
     pts->SetData(points);
     data->SetPoints(pts);
-    data->SetLines(make_cells(offsets, connectivity));
+    data->SetLines(make_cells(offset_array, connectivity_array));
     vtkCellData* cd = data->GetCellData();
     for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{side, force, shear, stress,
                                                                         velocity, normal, contacts})
@@ -565,9 +609,9 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::strain_data() {
     const auto& tags = s2_->reference_tags();
     const auto npoints = static_cast<vtkIdType>(now.size());
     const auto ncells = static_cast<vtkIdType>(triangles.size());
-    auto points = make_array<Real>("Points", 3, npoints);
-    auto displacement = make_array<Real>("displacement", 3, npoints);
-    auto tag = make_array<int>("id", 1, npoints);
+    auto points = pooled_array<Real>("Points", 3, npoints);
+    auto displacement = pooled_array<Real>("displacement", 3, npoints);
+    auto tag = pooled_array<int>("id", 1, npoints);
     for (vtkIdType q = 0; q < npoints; ++q) {
         const auto k = static_cast<std::size_t>(q);
         const Vec2 u = now[k] - ref[k];
@@ -579,8 +623,12 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::strain_data() {
         displacement->SetTypedComponent(q, 2, 0);
         tag->SetValue(q, tags[k]);
     }
-    std::vector<vtkIdType> offsets(triangles.size() + 1), connectivity(3 * triangles.size());
-    auto deviatoric = make_array<Real>("I_d", 1, ncells);
+    auto offset_array = pooled_ids(triangles.size() + 1),
+         connectivity_array = pooled_ids(3 * triangles.size());
+    vtkIdType* offsets = offset_array->GetPointer(0);
+    vtkIdType* connectivity = connectivity_array->GetPointer(0);
+    offsets[0] = 0;
+    auto deviatoric = pooled_array<Real>("I_d", 1, ncells);
     for (std::size_t c = 0; c < triangles.size(); ++c) {
         for (int m = 0; m < 3; ++m)
             connectivity[3 * c + static_cast<std::size_t>(m)] = triangles[c][m];
@@ -591,7 +639,7 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::strain_data() {
     auto pts = vtkSmartPointer<vtkPoints>::New();
     pts->SetData(points);
     data->SetPoints(pts);
-    data->SetPolys(make_cells(offsets, connectivity));
+    data->SetPolys(make_cells(offset_array, connectivity_array));
     data->GetCellData()->AddArray(deviatoric);
     data->GetPointData()->AddArray(displacement);
     data->GetPointData()->AddArray(tag);
@@ -631,14 +679,62 @@ void VtkDump::write_piece(vtkPolyData& data, const std::filesystem::path& path) 
     file.commit();
 }
 
+void VtkDump::write_snapshot(const Snapshot& snapshot) {
+    for (const Piece& piece : snapshot.pieces) {
+        write_piece(*piece.data, piece.path);
+        // Listed only once the file is whole under its final name.
+        pvd_[piece.block].add(snapshot.step, snapshot.time, piece.path);
+    }
+}
+
 void VtkDump::write() {
+    finish(); // at most one snapshot in flight: bounded memory, snapshots in order
+    Snapshot& snapshot = in_flight_;
+    snapshot.step = sim_.step;
+    snapshot.time = sim_.time;
+    pool_used_ = 0; // the writer is done with every buffer
     for (int b = 0; b < block_count; ++b) {
         if (!fields_[b]) continue;
         const auto block = static_cast<Block>(b);
-        auto data = build(block);
-        const auto path = file_for_step(block, sim_.step);
-        write_piece(*data, path);
-        pvd_[b].add(sim_.step, sim_.time, path);
+        snapshot.pieces.push_back({block, file_for_step(block, sim_.step), build(block)});
+    }
+    const std::string failed =
+        fmt::format("dump {}: the snapshot of step {} was not written: ", id_, snapshot.step);
+    if (async_) {
+        // The writer must not take SIGINT/SIGTERM: the main thread's run loop acts on them.
+        sigset_t all, previous;
+        sigfillset(&all);
+        pthread_sigmask(SIG_BLOCK, &all, &previous);
+        try {
+            writer_ = std::thread([this, failed] {
+                try {
+                    write_snapshot(in_flight_);
+                } catch (const std::exception& e) {
+                    writer_error_ = failed + e.what();
+                }
+            });
+        } catch (const std::system_error&) {
+            // No thread to be had: write on this one below.
+        }
+        pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+        if (writer_.joinable()) return;
+    }
+    try {
+        write_snapshot(snapshot);
+    } catch (const std::exception& e) {
+        in_flight_ = {};
+        throw RunError(failed + e.what());
+    }
+    in_flight_ = {};
+}
+
+void VtkDump::finish() {
+    if (writer_.joinable()) writer_.join();
+    in_flight_ = {};
+    if (!writer_error_.empty()) {
+        const std::string message = std::move(writer_error_);
+        writer_error_.clear();
+        throw RunError(message);
     }
 }
 

@@ -42,6 +42,15 @@
 //   reference now       rotation is measured from the orientations of the next snapshot
 //                       (default: from the first snapshot)
 //   every N             as the dump command's N
+//   async yes|no        write in a background thread (default yes) or on the main thread
+//
+// Writing (async yes): the main thread fills the snapshot's arrays, in buffers kept from one
+// snapshot to the next, and hands them to one writer thread, which runs VTK's writer, compresses,
+// renames each file whole and then updates its collection, while the run goes on. At most one
+// snapshot is in flight: the next dump, dump_modify, the end of a run, a stop on a signal and the
+// destruction of the dump (undump, clear, exit, an error) wait for it. A writer's error is thrown
+// as a RunError on the main thread by the next of these (the destructor, which cannot throw,
+// prints it as a warning).
 // Units: those of the simulation (SI per unit thickness): forces N/m, stresses N/m.
 #include "api/Style.h"
 #include "core/Vec2.h"
@@ -50,12 +59,16 @@
 #include <vtkSmartPointer.h>
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
 class vtkPolyData;
+class vtkIdTypeArray;
+template <class T> class vtkAOSDataArrayTemplate;
 
 namespace granula {
 
@@ -73,18 +86,42 @@ public:
 
     void init() override;
     bool needs_contacts() const override { return fields_[contacts_block]; }
+    /// Builds the snapshot of the current step and writes it (in the background with async yes),
+    /// after waiting for the previous one.
     void write() override;
+    /// Waits for the snapshot in flight; throws RunError when it could not be written.
+    void finish() override;
     void modify(const Args& args) override;
 
-    /// The snapshot file of a block at a step, and the block's collection (tests and tools).
+    /// The snapshot file of a block at a step, and the block's collection (tests and tools; the
+    /// collection is current after finish()).
     std::filesystem::path file_for_step(Block b, long long step) const;
     const PvdCollection& collection(Block b) const { return pvd_[b]; }
     bool writes(Block b) const { return fields_[b]; }
 
-    /// A block as VTK data, built from the current state (public for tests).
-    vtkSmartPointer<vtkPolyData> build(Block b);
-
 private:
+    struct Piece {
+        Block block;
+        std::filesystem::path path;
+        vtkSmartPointer<vtkPolyData> data;
+    };
+    struct Snapshot {
+        long long step = 0;
+        double time = 0.0;
+        std::vector<Piece> pieces;
+    };
+
+    /// A block as VTK data, built from the current state in the pool's buffers.
+    vtkSmartPointer<vtkPolyData> build(Block b);
+    /// Writes each piece (temporary file, rename), then adds it to its collection.
+    void write_snapshot(const Snapshot& snapshot);
+    /// A VTK array viewing the pool's next buffer (no copy, no fresh pages once warm).
+    template <class ArrayT>
+    vtkSmartPointer<ArrayT> pooled(const char* name, int components, std::size_t tuples);
+    template <class T>
+    vtkSmartPointer<vtkAOSDataArrayTemplate<T>> pooled_array(const char* name, int components,
+                                                             vtkIdType tuples);
+    vtkSmartPointer<vtkIdTypeArray> pooled_ids(std::size_t values);
     template <class Real> vtkSmartPointer<vtkPolyData> grains_data();
     template <class Real> vtkSmartPointer<vtkPolyData> contacts_data();
     template <class Real> vtkSmartPointer<vtkPolyData> walls_data();
@@ -119,6 +156,15 @@ private:
     std::vector<double> reference_theta_;     ///< by tag; NaN until the grain is first seen
     std::vector<std::vector<Vec2>> outlines_; ///< by shape row
     std::vector<int> outline_segments_;       ///< segments each outline was made with (0: none)
+
+    bool async_ = true; ///< dump_modify async
+    /// Memory of the arrays of a snapshot, reused in the same order by the next one: fresh
+    /// allocations would cost a page fault per 4 kB, most of the building time on a VM.
+    std::vector<std::vector<std::byte>> pool_;
+    std::size_t pool_used_ = 0;
+    Snapshot in_flight_;       ///< read by the writer thread until finish() joins it
+    std::thread writer_;       ///< the snapshot being written (not joinable: none)
+    std::string writer_error_; ///< set by the writer thread, thrown by finish()
 };
 
 } // namespace granula

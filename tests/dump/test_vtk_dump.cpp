@@ -107,6 +107,7 @@ TEST(VtkDumpOutline, CellAreasEqualGrainAreas) {
                                         " precision float64 segments 24 fields grains");
     s.sim.init();
     dump.write();
+    dump.finish(); // the writer thread is done: the files are whole
 
     auto data = read(dump.file_for_step(VtkDump::grains_block, 0));
     vtkCellArray* polys = data->GetPolys();
@@ -186,6 +187,7 @@ TEST(VtkDumpOutline, LoopsOfASeparatedClumpAreBridgedIntoOneCell) {
                                         " precision float64 segments 16 fields grains");
     s.sim.init();
     dump.write();
+    dump.finish();
     auto data = read(dump.file_for_step(VtkDump::grains_block, 0));
     ASSERT_EQ(data->GetPolys()->GetNumberOfCells(), 1);
     const double expected = 8.0 * std::sin(2 * pi / 16) * (1.0 + 0.25);
@@ -217,6 +219,7 @@ TEST(VtkDumpContacts, ForcesTypesAndEndpointsMatchTheContactTable) {
     s.setup(); // records the table: the dump asked for it
     ASSERT_EQ(s.sim.contacts.points.size(), 2u);
     dump.write();
+    dump.finish();
 
     auto c = read(dump.file_for_step(VtkDump::contacts_block, 0));
     ASSERT_EQ(c->GetLines()->GetNumberOfCells(), 2);
@@ -283,8 +286,10 @@ TEST(VtkDumpContacts, RotationSinceTheFirstSnapshotAndGroupSelection) {
         add_vtk_dump(s, "1 " + dir.file("r.*.vtp") + " fields grains contacts", "moving");
     s.setup();
     dump.write();
+    dump.finish();
     s.step(100);
     dump.write();
+    dump.finish();
     auto g = read(dump.file_for_step(VtkDump::grains_block, 100));
     ASSERT_EQ(g->GetPolys()->GetNumberOfCells(), 1); // only the group
     EXPECT_EQ(cell_value(*g, "id", 0), 3.0);
@@ -301,6 +306,7 @@ TEST(VtkDumpFiles, DefaultsAreFloat32ZlibAppendedRaw) {
     VtkDump& dump = add_vtk_dump(scene.s, "1 " + dir.file("f.*.vtp") + " pad 6");
     scene.s.setup();
     dump.write();
+    dump.finish();
     const fs::path file = dump.file_for_step(VtkDump::grains_block, 0);
     EXPECT_EQ(file.filename().string(), "f_grains.000000.vtp");
     std::ifstream in(file, std::ios::binary);
@@ -345,6 +351,7 @@ TEST(VtkDumpFiles, CollectionListsEverySnapshotAndStaysValidAfterEachDump) {
     for (int k = 0; k < dumps; ++k) {
         if (k > 0) s.step(between);
         dump.write();
+        dump.finish();
         // After each dump, as a killed run would leave it: every block's collection parses,
         // lists every snapshot so far with its real time, and each listed file reads back.
         for (int b = 0; b < VtkDump::block_count; ++b) {
@@ -396,6 +403,7 @@ TEST(VtkDumpStrain, TrianglesCarryTheDeviatoricStrainOfAHomogeneousShear) {
     for (auto& x : s.sim.grains.x) x.x += gamma * x.y;
     ++s.sim.serial;
     dump.write();
+    dump.finish();
     auto data = read(dump.file_for_step(VtkDump::strain_block, 0));
     const auto triangles = static_cast<vtkIdType>(s2.triangles().size());
     ASSERT_GE(triangles, 32); // 25 points, 16 on the hull: 2 n - h - 2 = 32 for a Delaunay mesh
