@@ -405,8 +405,8 @@ void Simulation::run(long long n, bool pre, bool post) {
         progress.update(step, out);
         if (const int signal = signals::pending_stop()) stop_on_signal(signal);
     }
-    for (auto& d : dumps) d->finish(); // the run's files are whole when it returns
     if (thermo.last_step != step) thermo.line(*this);
+    for (auto& d : dumps) d->finish(); // the run's files are whole when it returns
     const double seconds = progress.elapsed();
     const long long steps = step - run_first;
     out.both(fmt::format("Loop time of {:.6g} on 1 procs for {} steps with {} atoms\n\n", seconds,

@@ -19,8 +19,10 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
+#include <chrono>
 #include <climits>
 #include <cmath>
+#include <ctime>
 #include <fmt/format.h>
 #include <limits>
 #include <system_error>
@@ -117,7 +119,7 @@ VtkDump::~VtkDump() {
 }
 
 void VtkDump::modify(const Args& args) {
-    finish(); // the writer reads the settings
+    wait_for_writer(); // the writer reads the settings
     parse_keywords(args, 0);
 }
 
@@ -221,7 +223,7 @@ void VtkDump::parse_keywords(const Args& args, std::size_t first) {
 }
 
 void VtkDump::init() {
-    finish(); // a failed snapshot is reported before the next run at the latest
+    wait_for_writer(); // a failed snapshot is reported before the next run at the latest
     groupbit_ = sim_.groups.bit(group_);
     s2_ = nullptr;
     if (!s2_id_.empty()) {
@@ -679,16 +681,37 @@ void VtkDump::write_piece(vtkPolyData& data, const std::filesystem::path& path) 
     file.commit();
 }
 
+namespace {
+double thread_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+} // namespace
+
 void VtkDump::write_snapshot(const Snapshot& snapshot) {
+    const auto start = std::chrono::steady_clock::now();
+    const double cpu = thread_cpu_seconds();
     for (const Piece& piece : snapshot.pieces) {
         write_piece(*piece.data, piece.path);
         // Listed only once the file is whole under its final name.
         pvd_[piece.block].add(snapshot.step, snapshot.time, piece.path);
+        std::error_code ec;
+        const auto bytes = std::filesystem::file_size(piece.path, ec);
+        if (!ec) cost_.bytes += static_cast<double>(bytes);
     }
+    cost_.writing += seconds_since(start);
+    cost_.writing_cpu += thread_cpu_seconds() - cpu;
 }
 
 void VtkDump::write() {
-    finish(); // at most one snapshot in flight: bounded memory, snapshots in order
+    const auto start = std::chrono::steady_clock::now();
+    wait_for_writer(); // at most one snapshot in flight: bounded memory, snapshots in order
+    cost_.waiting += seconds_since(start);
+    const auto built = std::chrono::steady_clock::now();
     Snapshot& snapshot = in_flight_;
     snapshot.step = sim_.step;
     snapshot.time = sim_.time;
@@ -698,6 +721,8 @@ void VtkDump::write() {
         const auto block = static_cast<Block>(b);
         snapshot.pieces.push_back({block, file_for_step(block, sim_.step), build(block)});
     }
+    cost_.building += seconds_since(built);
+    ++cost_.snapshots;
     const std::string failed =
         fmt::format("dump {}: the snapshot of step {} was not written: ", id_, snapshot.step);
     if (async_) {
@@ -719,16 +744,18 @@ void VtkDump::write() {
         pthread_sigmask(SIG_SETMASK, &previous, nullptr);
         if (writer_.joinable()) return;
     }
+    const auto written = std::chrono::steady_clock::now();
     try {
         write_snapshot(snapshot);
     } catch (const std::exception& e) {
         in_flight_ = {};
         throw RunError(failed + e.what());
     }
+    cost_.writing_here += seconds_since(written);
     in_flight_ = {};
 }
 
-void VtkDump::finish() {
+void VtkDump::wait_for_writer() {
     if (writer_.joinable()) writer_.join();
     in_flight_ = {};
     if (!writer_error_.empty()) {
@@ -736,6 +763,23 @@ void VtkDump::finish() {
         writer_error_.clear();
         throw RunError(message);
     }
+}
+
+void VtkDump::finish() {
+    wait_for_writer();
+    if (cost_.snapshots == 0) return;
+    // What the snapshots cost since the last report: the run's own thread (building the arrays,
+    // waiting for the writer, writing when async is off) and the writing itself.
+    const double n = cost_.snapshots, ms = 1e3 / n;
+    sim_.out.both(fmt::format(
+        "dump {}: {} snapshots, {:.3g} MB each; on the run's thread {:.3g} ms each ({:.3g} "
+        "building, {:.3g} waiting for the writer, {:.3g} writing); writing {:.3g} ms each "
+        "({:.3g} ms CPU) {}\n",
+        id_, cost_.snapshots, cost_.bytes / n * 1e-6,
+        (cost_.building + cost_.waiting + cost_.writing_here) * ms, cost_.building * ms,
+        cost_.waiting * ms, cost_.writing_here * ms, cost_.writing * ms, cost_.writing_cpu * ms,
+        async_ ? "in the background" : "on the run's thread"));
+    cost_ = {};
 }
 
 } // namespace granula

@@ -89,7 +89,8 @@ public:
     /// Builds the snapshot of the current step and writes it (in the background with async yes),
     /// after waiting for the previous one.
     void write() override;
-    /// Waits for the snapshot in flight; throws RunError when it could not be written.
+    /// Waits for the snapshot in flight (RunError when it could not be written), then prints
+    /// what the snapshots since the last call cost: one line, at the end of each run.
     void finish() override;
     void modify(const Args& args) override;
 
@@ -115,6 +116,8 @@ private:
     vtkSmartPointer<vtkPolyData> build(Block b);
     /// Writes each piece (temporary file, rename), then adds it to its collection.
     void write_snapshot(const Snapshot& snapshot);
+    /// Joins the writer thread; throws its error as a RunError (once).
+    void wait_for_writer();
     /// A VTK array viewing the pool's next buffer (no copy, no fresh pages once warm).
     template <class ArrayT>
     vtkSmartPointer<ArrayT> pooled(const char* name, int components, std::size_t tuples);
@@ -165,6 +168,13 @@ private:
     Snapshot in_flight_;       ///< read by the writer thread until finish() joins it
     std::thread writer_;       ///< the snapshot being written (not joinable: none)
     std::string writer_error_; ///< set by the writer thread, thrown by finish()
+    /// Seconds (wall unless CPU) and bytes of the snapshots since the last report. The writer
+    /// adds to writing*, bytes; the main thread to the others, never while the writer runs.
+    struct Cost {
+        int snapshots = 0;
+        double building = 0, waiting = 0, writing_here = 0, writing = 0, writing_cpu = 0;
+        double bytes = 0;
+    } cost_;
 };
 
 } // namespace granula
