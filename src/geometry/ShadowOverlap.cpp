@@ -1,6 +1,7 @@
 #include "geometry/ShadowOverlap.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace granula {
@@ -22,14 +23,32 @@ inline double separation(const PolygonView& a, int k, const PolygonView& b) {
     return m - dot(nk, a.vertex[k]);
 }
 
-/// SAT over a's edges: the edge with the largest separation of b. Stops at the first edge that
-/// separates by more than alert. The separation of edge `watch` is stored in s_watch.
+/// SAT over a's edges: the edge with the largest separation of b (the first of equals). Stops at
+/// the first edge that separates by more than alert. Edge `watch` has the known separation
+/// s_watch. An edge whose separation cannot reach max(best so far, floor) is skipped when the
+/// views carry offsets (PolygonView): by the bound there, its separation is below a value some
+/// edge reaches (floor: one the caller knows is reached, <= alert), so it is neither the
+/// largest nor the first to exceed alert (best <= alert while the loop runs): the answer, and the
+/// axis cached for a separated pair, are those of the brute-force loop, bit for bit.
 inline Axis best_axis(const PolygonView& a, const PolygonView& b, double alert, int watch,
-                      double& s_watch) {
+                      double s_watch, double floor) {
     Axis best;
+    const bool prune = a.offset != nullptr && b.offset != nullptr;
+    const Vec2 d = b.centre - a.centre;
+    // Rounding of the dot products: a few ulp of the coordinates; the margin covers it with room.
+    const double margin =
+        1e-9 * (a.inradius + b.inradius) + 1e-13 * (std::abs(a.centre.x) + std::abs(a.centre.y) +
+                                                    std::abs(b.centre.x) + std::abs(b.centre.y));
     for (int k = 0; k < a.n; ++k) {
-        const double s = separation(a, k, b);
-        if (k == watch) s_watch = s;
+        double s;
+        if (k == watch) {
+            s = s_watch;
+        } else {
+            if (prune &&
+                dot(a.normal[k], d) - a.offset[k] - b.inradius + margin < std::max(best.s, floor))
+                continue;
+            s = separation(a, k, b);
+        }
         if (s > best.s) {
             best = {s, k};
             if (s > alert) return best;
@@ -53,17 +72,25 @@ int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, do
         if (state.sep_edge < a.n && separation(a, state.sep_edge, b) > alert) return 0;
     }
 
-    // 1. Global SAT over the edge normals of both polygons.
-    double s_old = -infinity; // separation of last step's reference edge
-    const int watch_i = state.ref_body == 0 ? state.ref_edge : -1;
-    const int watch_j = state.ref_body == 1 ? state.ref_edge : -1;
-    const Axis ai = best_axis(pi, pj, alert, watch_i, s_old);
+    // 1. Global SAT over the edge normals of both polygons. Last step's reference edge first: its
+    //    separation is the hysteresis' reference and a floor for skipping edges.
+    double s_old = -infinity;
+    const int watch_i = state.ref_body == 0 && state.ref_edge < pi.n ? state.ref_edge : -1;
+    const int watch_j = state.ref_body == 1 && state.ref_edge < pj.n ? state.ref_edge : -1;
+    if (watch_i >= 0) s_old = separation(pi, watch_i, pj);
+    if (watch_j >= 0) s_old = separation(pj, watch_j, pi);
+    // Floors at most alert: an edge skipped is then never one the brute force would have stopped
+    // at either, so the cached separating axis is the same too.
+    const double floor_old = std::min(s_old, alert);
+    const Axis ai = best_axis(pi, pj, alert, watch_i, s_old, watch_i >= 0 ? floor_old : -infinity);
     if (ai.s > alert) {
         state.sep_body = 0;
         state.sep_edge = static_cast<std::int16_t>(ai.edge);
         return 0;
     }
-    const Axis aj = best_axis(pj, pi, alert, watch_j, s_old);
+    // An edge of j below ai.s changes nothing: i's edge is chosen on ties, and s_best is ai.s.
+    const Axis aj = best_axis(pj, pi, alert, watch_j, s_old,
+                              std::max(ai.s, watch_j >= 0 ? floor_old : -infinity));
     if (aj.s > alert) {
         state.sep_body = 1;
         state.sep_edge = static_cast<std::int16_t>(aj.edge);

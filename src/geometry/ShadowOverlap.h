@@ -29,9 +29,11 @@
 // "vertex k" or "edge k": it does not change when the reference edge passes from one polygon to
 // the other. For a wall, the polygon is i and the wall is j (its single feature is edge 0).
 //
-// Cost: no allocation, no virtual call, no trigonometry. Hexagon-hexagon in contact is a brute
-// force SAT (2 x 36 dot products) plus ~60 flops; a pair separated along last step's axis costs
-// one edge (6 dot products). Measured figures: doc/validation/polygon-contact.md.
+// Cost: no allocation, no virtual call, no trigonometry. Hexagon-hexagon in contact is a SAT over
+// the edges of both (2 x 36 dot products by brute force; with PolygonView::offset, an edge that
+// the centre-distance bound rules out costs one dot product instead of six, typically 8 of the
+// 12), plus ~60 flops; a pair separated along last step's axis costs one edge (6 dot products).
+// Measured figures: doc/validation/benchmark.md (polygons).
 #include "contact/ContactTable.h"
 #include "core/Vec2.h"
 
@@ -45,7 +47,14 @@ struct PolygonView {
     const Vec2* normal = nullptr;   ///< outward unit normal of edge k (vertex k -> k+1)
     const double* length = nullptr; ///< length of edge k
     int n = 0;
-    Vec2 centre; ///< centroid (torque reference of the caller; unused by the geometry)
+    Vec2 centre; ///< centroid (torque reference of the caller; the bound below)
+    /// Optional, both or neither (a caller that caches them per grain saves most of the SAT):
+    /// offset[k] = normal[k].(vertex[k] - centre), and inradius = min_k offset[k], the largest
+    /// disc about the centre inside the polygon. They bound edge k's separation from the
+    /// centres alone, s_k <= normal[k].(c_other - centre) - offset[k] - inradius_other, so that
+    /// edges which cannot hold the largest separation are skipped; the result is unchanged.
+    const double* offset = nullptr;
+    double inradius = 0.0;
 };
 
 /// How the overlap and the force direction of an end of the common segment are measured.

@@ -2,6 +2,7 @@
 
 #include "contact/PairForces.h"
 #include "core/Binary.h"
+#include "grains/Orientation.h"
 #include "run/Simulation.h"
 
 #include <algorithm>
@@ -158,6 +159,8 @@ void PolygonShadowPair::size_buffers() {
     vertex_.resize(vertex_first_[n]);
     normal_.resize(vertex_first_[n]);
     length_.resize(vertex_first_[n]);
+    offset_.resize(vertex_first_[n]);
+    inradius_.resize(n);
     bound_.resize(n);
     match_tol_.resize(n);
     rotation_.resize(n);
@@ -167,20 +170,26 @@ void PolygonShadowPair::refresh_polygons() {
     const Grains& g = sim_.grains;
     const Shapes& shapes = sim_.shapes;
     const std::size_t n = g.count();
+    cos_sin(g.theta, cos_, sin_);
     for (std::size_t i = 0; i < n; ++i) {
         const ShapeInfo& s = shapes[g.shape[i]];
-        const double c = std::cos(g.theta[i]), sn = std::sin(g.theta[i]), scale = g.size[i];
+        const double c = cos_[i], sn = sin_[i], scale = g.size[i];
         rotation_[i] = {c, sn};
         bound_[i] = scale * s.bounding_radius;
-        double shortest = 1e300;
+        double shortest = 1e300, inradius = 1e300;
         int v = vertex_first_[i];
         for (int k = 0; k < s.count; ++k, ++v) {
             vertex_[v] = g.x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn);
             normal_[v] = rotate(shapes.edge_normal[s.first + k], c, sn);
             length_[v] = scale * shapes.edge_length[s.first + k];
+            // From the world-frame values, so that the bound is consistent with the separations
+            // the narrow phase computes from them.
+            offset_[v] = dot(normal_[v], vertex_[v] - g.x[i]);
             shortest = std::min(shortest, length_[v]);
+            inradius = std::min(inradius, offset_[v]);
         }
         match_tol_[i] = 0.05 * shortest;
+        inradius_[i] = inradius;
     }
 }
 
@@ -199,15 +208,17 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
 
     for (int i = 0; i < n; ++i) {
         const int vi0 = vertex_first_[i];
-        const PolygonView pi{&vertex_[vi0], &normal_[vi0], &length_[vi0],
-                             vertex_first_[i + 1] - vi0, g.x[i]};
+        const PolygonView pi{
+            &vertex_[vi0], &normal_[vi0], &length_[vi0], vertex_first_[i + 1] - vi0,
+            g.x[i],        &offset_[vi0], inradius_[i]};
         for (int p = nl.first[i]; p < nl.first[i + 1]; ++p) {
             const int j = nl.partner[p];
             const double reach = bound_[i] + bound_[j] + alert_;
             if (norm2(g.x[j] - g.x[i]) >= reach * reach) continue;
             const int vj0 = vertex_first_[j];
-            const PolygonView pj{&vertex_[vj0], &normal_[vj0], &length_[vj0],
-                                 vertex_first_[j + 1] - vj0, g.x[j]};
+            const PolygonView pj{
+                &vertex_[vj0], &normal_[vj0], &length_[vj0], vertex_first_[j + 1] - vj0,
+                g.x[j],        &offset_[vj0], inradius_[j]};
             ShadowState& st = state_[p];
             const int ref_body = st.ref_body, ref_edge = st.ref_edge;
             const int count = collide(pi, pj, st, alert_, mode_, pts, hysteresis_);

@@ -86,6 +86,9 @@ private:
     std::vector<int> vertex_first_;
     std::vector<Vec2> vertex_, normal_;
     std::vector<double> length_;
+    std::vector<double> offset_;    ///< normal.(vertex - centre) per edge (the SAT's edge bound)
+    std::vector<double> inradius_;  ///< min of offset_ per grain
+    std::vector<double> cos_, sin_; ///< of each grain's angle, one vectorised pass per step
     std::vector<double> bound_;     ///< bounding radius of each grain now
     std::vector<double> match_tol_; ///< position tolerance for spring matching (5% shortest edge)
     std::vector<Vec2> rotation_;    ///< (cos theta, sin theta) per grain

@@ -305,10 +305,11 @@ int main(int argc, char** argv) try {
     if (kind == "hex") {
         const ContactCount c = count_contacts(sim);
         std::cout << fmt::format("contacts: {} grain-grain points in {} pairs ({} edge-edge), {} "
-                                 "wall points, z = {:.3f}\n",
+                                 "wall points, z = {:.3f}; {} neighbour pairs\n",
                                  c.points, c.pairs, c.edge_edge_pairs, c.wall_points,
                                  2.0 * static_cast<double>(c.pairs) /
-                                     static_cast<double>(sim.grains.count()));
+                                     static_cast<double>(sim.grains.count()),
+                                 sim.neighbors.pair_count());
     }
     std::sort(wall_ns.begin(), wall_ns.end());
     std::sort(cpu_ns.begin(), cpu_ns.end());
