@@ -4,7 +4,7 @@
 // constant engineering strain rate EDOT (compression positive), each moving inward at EDOT H0 / 2,
 // while the lateral walls (xlo, xhi) are servoed to the constant stress sigma3 = S with the
 // controller of fix servo/wall (styles/fix/servo_controller.h), plus its integral term
-// (integral_fraction 0.1). The rate is given directly
+// (biaxial_integral, 0.1). The rate is given directly
 // (`rate EDOT`, 1/s) or through the inertial number (`inertial I`):
 //     I = EDOT sqrt(<m> / sigma3),   <m> the mean grain mass [kg/m]   (Roux's 2D form)
 // evaluated when the fix is first initialised.
@@ -20,6 +20,7 @@
 #include "run/Simulation.h"
 #include "styles/fix/servo_controller.h"
 
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -31,7 +32,7 @@ public:
         : Fix(sim, id, group) {
         // The lateral walls move out steadily as the sample dilates: the integral term removes
         // the proportional law's steady lag (C / g) u / L (servo_controller.h).
-        controller_.integral_fraction = 0.1;
+        controller_.integral_fraction = biaxial_integral;
         const char* usage =
             "fix ID group biaxial rate EDOT | inertial I  sigma3 S [gain G] [vmax V]";
         require_args(args, 4, usage);
@@ -104,8 +105,8 @@ public:
         box.wall[ylo].velocity = v;
         box.wall[yhi].velocity = -v;
         const double s3 = target_.now(sim_);
-        controller_.drive(box, xlo, s3, sim_.dt);
-        controller_.drive(box, xhi, s3, sim_.dt);
+        static constexpr std::array<int, 2> lateral{xlo, xhi};
+        controller_.drive(box, lateral, s3, sim_.dt);
     }
 
     std::optional<double> scalar() override { return eps1(); }

@@ -1,4 +1,4 @@
-// fix ID group servo/wall WALL... stress S [gain G] [vmax V]
+// fix ID group servo/wall WALL... stress S [gain G] [integral B] [vmax V]
 //
 // Stress-controlled walls (step 3 of the study's protocol, and the lateral walls of a biaxial
 // test). Each named wall (xlo xhi ylo yhi) moves along its normal so that its stress F / L (the
@@ -12,12 +12,16 @@
 //
 // S: a number [N/m] or v_name, an equal-style variable evaluated every step (ramps).
 // gain G: fraction of the overlap error per step, 0 < G <= 1 (default 0.5).
-// vmax V [m/s]: default 1e-4 <d> sqrt(k_n / <m>) (see servo_controller.h).
+// integral B: integral gain on the box size (default 0), stable for G (2 + B) < 2.
+// vmax V [m/s]: default min(1e-4 <d> sqrt(k_n / <m>), sqrt(1000) 1e-4 <d> sqrt(S / <m>)) with S
+// the target at the run's start (see servo_controller.h).
 // Output: f_ID = the target S now; f_ID[k] = stress of the k-th wall named [N/m].
 #include "core/Binary.h"
 #include "run/Simulation.h"
 #include "styles/fix/servo_controller.h"
 
+#include <algorithm>
+#include <fmt/format.h>
 #include <vector>
 
 namespace granula {
@@ -26,7 +30,8 @@ class ServoWallFix : public Fix {
 public:
     ServoWallFix(Simulation& sim, const std::string& id, const std::string& group, const Args& args)
         : Fix(sim, id, group) {
-        const char* usage = "fix ID group servo/wall WALL... stress S [gain G] [vmax V]";
+        const char* usage =
+            "fix ID group servo/wall WALL... stress S [gain G] [integral B] [vmax V]";
         require_args(args, 3, usage);
         std::size_t k = 0;
         for (; k < args.size() && args[k] != "stress"; ++k) {
@@ -47,17 +52,27 @@ public:
             if (k + 1 >= args.size()) throw InputError("Missing value after '" + args[k] + "'");
             if (args[k] == "gain")
                 controller_.gain = parse_double(args[k + 1], "servo/wall gain");
-            else if (args[k] == "vmax") {
+            else if (args[k] == "integral") {
+                controller_.integral_fraction = parse_double(args[k + 1], "servo/wall integral");
+                if (!(controller_.integral_fraction >= 0.0))
+                    throw InputError("fix servo/wall: integral must be >= 0, got '" + args[k + 1] +
+                                     "'");
+            } else if (args[k] == "vmax") {
                 vmax_given_ = parse_double(args[k + 1], "servo/wall vmax");
                 if (!(vmax_given_ > 0.0))
                     throw InputError("fix servo/wall: vmax must be positive, got '" + args[k + 1] +
                                      "'");
             } else
-                unknown_keyword(args[k], "fix servo/wall", "gain vmax");
+                unknown_keyword(args[k], "fix servo/wall", "gain integral vmax");
         }
         if (!(controller_.gain > 0.0 && controller_.gain <= 1.0))
             throw InputError("fix servo/wall: gain must lie in (0, 1], got " +
                              std::to_string(controller_.gain));
+        const double bound = integral_bound(controller_.gain);
+        if (controller_.integral_fraction > 0.0 && controller_.integral_fraction >= bound)
+            throw InputError(fmt::format("fix servo/wall: integral {} with gain {} is unstable: "
+                                         "it needs gain (2 + integral) < 2, i.e. integral < {}",
+                                         controller_.integral_fraction, controller_.gain, bound));
     }
     ~ServoWallFix() override {
         for (int s : sides_) sim_.box.wall[s].velocity = 0.0;
@@ -75,8 +90,9 @@ public:
         // The first run after read_restart keeps the saved speed limit: the default one depends
         // on the grains' masses, which fix expand may have changed since (bit-identical restart).
         controller_.vmax = restored_vmax_ > 0.0 ? restored_vmax_
-                           : vmax_given_ > 0.0  ? vmax_given_
-                                                : default_wall_speed(sim_);
+                           : vmax_given_ > 0.0
+                               ? vmax_given_
+                               : default_wall_speed(sim_, std::abs(target_.now(sim_)));
         restored_vmax_ = -1.0;
         if (!(controller_.vmax > 0.0))
             throw InputError("fix servo/wall: cannot derive a default vmax (no grains or no "
@@ -86,7 +102,7 @@ public:
     // The wall forces of this step are complete: set the velocities the walls move with next.
     void post_force() override {
         const double s = target_.now(sim_);
-        for (int side : sides_) controller_.drive(sim_.box, side, s, sim_.dt);
+        controller_.drive(sim_.box, sides_, s, sim_.dt);
     }
 
     std::optional<double> scalar() override { return target_.value; }
@@ -98,10 +114,12 @@ public:
     void write_state(BinaryWriter& w) const override {
         w.value(target_.value);
         w.value(controller_.vmax);
+        for (double u : controller_.integral) w.value(u);
     }
     void read_state(BinaryReader& r) override {
         r.value(target_.value);
         r.value(controller_.vmax);
+        for (double& u : controller_.integral) r.value(u);
         restored_vmax_ = controller_.vmax;
     }
 
