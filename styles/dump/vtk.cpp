@@ -726,10 +726,13 @@ void VtkDump::write() {
     const std::string failed =
         fmt::format("dump {}: the snapshot of step {} was not written: ", id_, snapshot.step);
     if (async_) {
-        // The writer must not take SIGINT/SIGTERM: the main thread's run loop acts on them.
-        sigset_t all, previous;
-        sigfillset(&all);
-        pthread_sigmask(SIG_BLOCK, &all, &previous);
+        // The writer (and the threads VTK starts from it) must not take SIGINT/SIGTERM: the
+        // main thread's run loop acts on them.
+        sigset_t stops, previous;
+        sigemptyset(&stops);
+        sigaddset(&stops, SIGINT);
+        sigaddset(&stops, SIGTERM);
+        pthread_sigmask(SIG_BLOCK, &stops, &previous);
         try {
             writer_ = std::thread([this, failed] {
                 try {
