@@ -45,8 +45,9 @@
 //   async yes|no        write in a background thread (default yes) or on the main thread
 //
 // Writing (async yes): the main thread fills the snapshot's arrays, in buffers kept from one
-// snapshot to the next, and hands them to one writer thread, which runs VTK's writer, compresses,
-// renames each file whole and then updates its collection, while the run goes on. At most one
+// snapshot to the next, and hands them to one writer thread (started per snapshot, joined before
+// the next), which runs VTK's writer, compresses, renames each file whole and then updates its
+// collection, while the run goes on. At most one
 // snapshot is in flight: the next dump, dump_modify, the end of a run, a stop on a signal and the
 // destruction of the dump (undump, clear, exit, an error) wait for it. A writer's error is thrown
 // as a RunError on the main thread by the next of these (the destructor, which cannot throw,
