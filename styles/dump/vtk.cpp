@@ -739,6 +739,8 @@ void VtkDump::write() {
                     write_snapshot(in_flight_);
                 } catch (const std::exception& e) {
                     writer_error_ = failed + e.what();
+                } catch (...) { // nothing may escape a thread: it would end the program
+                    writer_error_ = failed + "unknown error";
                 }
             });
         } catch (const std::system_error&) {
