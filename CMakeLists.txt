@@ -22,8 +22,18 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(ZLIB REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED) # dump vtk's background writer
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel IOXML
-             FiltersCore FiltersGeometry)
+# dump vtk's `compression zlib`: libdeflate writes the same zlib format ~2x faster than zlib.
+find_package(PkgConfig)
+if(PkgConfig_FOUND)
+  pkg_check_modules(LIBDEFLATE IMPORTED_TARGET libdeflate)
+endif()
+if(NOT LIBDEFLATE_FOUND)
+  message(FATAL_ERROR "libdeflate not found (pkg-config libdeflate): dump vtk compresses with it. "
+                      "Install it with tools/setup (Debian package libdeflate-dev).")
+endif()
+# IOCore: dump vtk's compressor derives from its vtkZLibDataCompressor.
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel IOCore
+             IOXML FiltersCore FiltersGeometry)
 
 # Warnings for our own targets only; third-party headers come in as SYSTEM includes.
 add_library(granula_flags INTERFACE)
@@ -46,7 +56,10 @@ file(GLOB_RECURSE GRANULA_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/s
 list(REMOVE_ITEM GRANULA_CORE_SOURCES ${PROJECT_SOURCE_DIR}/src/main.cpp)
 add_library(granula_core STATIC ${GRANULA_CORE_SOURCES})
 target_include_directories(granula_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
-target_link_libraries(granula_core PUBLIC granula_flags fmt::fmt Eigen3::Eigen ZLIB::ZLIB)
+# libdeflate is used by styles/dump only, but the executables take the styles as objects and link
+# granula_core, so it comes with the core.
+target_link_libraries(granula_core PUBLIC granula_flags fmt::fmt Eigen3::Eigen ZLIB::ZLIB
+                                          PkgConfig::LIBDEFLATE)
 target_compile_definitions(granula_core PUBLIC GRANULA_VERSION="${PROJECT_VERSION}")
 # Only this file: fast-math makes glibc declare its vector sin/cos (libmvec); see the file.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/grains/Orientation.cpp

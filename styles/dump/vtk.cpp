@@ -6,6 +6,7 @@
 #include "styles/compute/contact_pairs.h"
 #include "styles/compute/coordination.h"
 #include "styles/compute/s2.h"
+#include "styles/dump/DeflateCompressor.h"
 
 #include <vtkAOSDataArrayTemplate.h>
 #include <vtkCellArray.h>
@@ -167,10 +168,12 @@ void VtkDump::parse_keywords(const Args& args, std::size_t first) {
                 compressor_ = 1;
             else if (v == "lz4")
                 compressor_ = 2;
+            else if (v == "zlib-classic")
+                compressor_ = 3;
             else if (v == "off" || v == "none" || v == "no")
                 compressor_ = 0;
             else
-                unknown_keyword(v, "dump vtk compression", "on zlib lz4 off none");
+                unknown_keyword(v, "dump vtk compression", "on zlib zlib-classic lz4 off none");
         } else if (key == "async") {
             async_ = parse_bool(v, "dump vtk async");
         } else if (key == "sync") {
@@ -648,7 +651,7 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::strain_data() {
     return data;
 }
 
-void VtkDump::write_piece(vtkPolyData& data, const std::filesystem::path& path) const {
+void VtkDump::write_piece(vtkPolyData& data, const std::filesystem::path& path) {
     AtomicFile file(path);
     auto writer = vtkSmartPointer<vtkXMLPolyDataWriter>::New();
     writer->SetInputData(&data);
@@ -658,9 +661,15 @@ void VtkDump::write_piece(vtkPolyData& data, const std::filesystem::path& path) 
     writer->SetHeaderTypeToUInt64();
     if (data.GetNumberOfPoints() < INT_MAX && data.GetNumberOfCells() < INT_MAX / 64)
         writer->SetIdTypeToInt32();
-    if (compressor_ == 0)
+    if (compressor_ == 0) {
         writer->SetCompressorTypeToNone();
-    else {
+    } else if (compressor_ == 1) {
+        // zlib format by libdeflate; the file still names vtkZLibDataCompressor. One compressor
+        // per dump, used only by the one thread writing its snapshot.
+        if (!deflate_) deflate_ = vtkSmartPointer<DeflateCompressor>::New();
+        deflate_->SetCompressionLevel(level_);
+        writer->SetCompressor(deflate_);
+    } else {
         compressor_ == 2 ? writer->SetCompressorTypeToLZ4() : writer->SetCompressorTypeToZLib();
         writer->SetCompressionLevel(level_);
     }

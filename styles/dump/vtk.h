@@ -30,7 +30,8 @@
 // Keywords (dump_modify):
 //   segments N          chords per full circle for discs and clumps (default 32, at least 3)
 //   precision P         float32 (default) or float64 for points and real-valued data
-//   compression C       on (= zlib, default), lz4, off (= none)
+//   compression C       on (= zlib, default: zlib format written by libdeflate), zlib-classic
+//                       (the same format written by zlib), lz4, off (= none)
 //   level L             compression level 1-9 (default 1: fastest)
 //   pad N               digits of the step number in file names (default 0: no padding)
 //   fields B ...        blocks to write, among grains contacts walls strain (default: grains
@@ -74,6 +75,7 @@ template <class T> class vtkAOSDataArrayTemplate;
 namespace granula {
 
 class CoordinationCompute;
+class DeflateCompressor;
 class S2Compute;
 
 class VtkDump : public Dump {
@@ -131,7 +133,7 @@ private:
     template <class Real> vtkSmartPointer<vtkPolyData> walls_data();
     template <class Real> vtkSmartPointer<vtkPolyData> strain_data();
     void add_time(vtkPolyData& out) const;
-    void write_piece(vtkPolyData& data, const std::filesystem::path& path) const;
+    void write_piece(vtkPolyData& data, const std::filesystem::path& path);
     /// Outline of a shape row at unit scale in the body frame, loops already bridged into one.
     const std::vector<Vec2>& outline(int shape);
     bool contacts_current() const;
@@ -144,8 +146,10 @@ private:
     int segments_ = 32;
     int pad_ = 0;
     bool float64_ = false;
-    int compressor_ = 1; ///< 0 none, 1 zlib, 2 lz4
+    int compressor_ = 1; ///< 0 none, 1 zlib (libdeflate), 2 lz4, 3 zlib-classic (zlib)
     int level_ = 1;
+    /// zlib's compressor: made on first use, then used only by the thread writing a snapshot.
+    vtkSmartPointer<DeflateCompressor> deflate_;
     bool sync_ = false; ///< dump_modify sync: fsync every file before its rename
     bool point_velocity_ = false;
     bool reset_reference_ = false;

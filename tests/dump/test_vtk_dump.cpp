@@ -461,6 +461,7 @@ TEST(VtkDumpInput, BadArgumentsNameTheWord) {
     auto dump = make("10 out.*.vtp");
     EXPECT_THROW(dump->modify(words("compression brotli")), InputError);
     EXPECT_NO_THROW(dump->modify(words("compression off level 9 segments 64 pad 8")));
+    EXPECT_NO_THROW(dump->modify(words("compression zlib-classic")));
 }
 
 } // namespace
