@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace granula {
 
 namespace {
@@ -15,8 +19,29 @@ struct Axis {
     int edge = 0;
 };
 
+// The polygon's data, from the padded block when there is one: a pair that reads only the two
+// blocks touches ~10 cache lines instead of ~20 spread over five arrays (the scene's pair loop
+// is bound by those misses). The values are the same doubles either way.
+inline Vec2 vertex_at(const PolygonView& p, int k) {
+    return p.soa != nullptr ? Vec2{p.soa[k], p.soa[soa_width + k]} : p.vertex[k];
+}
+inline Vec2 normal_at(const PolygonView& p, int k) {
+    return p.soa != nullptr ? Vec2{p.soa[2 * soa_width + k], p.soa[3 * soa_width + k]}
+                            : p.normal[k];
+}
+inline double length_at(const PolygonView& p, int k) {
+    return p.soa != nullptr ? p.soa[5 * soa_width + k] : p.length[k];
+}
+
 /// Separation of b's vertices from edge k of a.
 inline double separation(const PolygonView& a, int k, const PolygonView& b) {
+    if (a.soa != nullptr && b.soa != nullptr) { // the same arithmetic on the same values
+        const double nx = a.soa[2 * soa_width + k], ny = a.soa[3 * soa_width + k];
+        double m = nx * b.soa[0] + ny * b.soa[soa_width];
+        for (int w = 1; w < soa_width; ++w) // padding repeats vertex 0: the minimum is unchanged
+            m = std::min(m, nx * b.soa[w] + ny * b.soa[soa_width + w]);
+        return m - a.soa[4 * soa_width + k];
+    }
     const Vec2 nk = a.normal[k];
     double m = dot(nk, b.vertex[0]);
     for (int w = 1; w < b.n; ++w) m = std::min(m, dot(nk, b.vertex[w]));
@@ -57,6 +82,60 @@ inline Axis best_axis(const PolygonView& a, const PolygonView& b, double alert, 
     return best;
 }
 
+/// Separations of b's vertices from every edge of a, both padded (PolygonView::soa). Loops of
+/// fixed length with the edges innermost, so that they vectorise across edges; the arithmetic
+/// per value is that of separation() (n.x v.x + n.y v.y, the same minimum, then minus
+/// normal[k].vertex[k]), so the values are the same bit for bit.
+inline void separations_soa(const double* a, const double* b, double s[soa_width]) {
+    const double* nx = a + 2 * soa_width;
+    const double* ny = a + 3 * soa_width;
+    const double* c = a + 4 * soa_width;
+    const double* bx = b;
+    const double* by = b + soa_width;
+#if defined(__SSE2__)
+    // GCC does not vectorise std::min on doubles without -ffinite-math-only (it cannot prove
+    // minpd's NaN and signed-zero rule equal to the selection), so the loop is written with SSE2:
+    // _mm_min_pd(d, m) is d < m ? d : m, exactly std::min(m, d), and mul then add is what the
+    // scalar code does, so the values stay those of separation().
+    static_assert(soa_width % 2 == 0);
+    __m128d m[soa_width / 2], vnx[soa_width / 2], vny[soa_width / 2];
+    for (int h = 0; h < soa_width / 2; ++h) {
+        vnx[h] = _mm_loadu_pd(nx + 2 * h);
+        vny[h] = _mm_loadu_pd(ny + 2 * h);
+        m[h] = _mm_add_pd(_mm_mul_pd(vnx[h], _mm_set1_pd(bx[0])),
+                          _mm_mul_pd(vny[h], _mm_set1_pd(by[0])));
+    }
+    for (int w = 1; w < soa_width; ++w) {
+        const __m128d x = _mm_set1_pd(bx[w]), y = _mm_set1_pd(by[w]);
+        for (int h = 0; h < soa_width / 2; ++h)
+            m[h] = _mm_min_pd(_mm_add_pd(_mm_mul_pd(vnx[h], x), _mm_mul_pd(vny[h], y)), m[h]);
+    }
+    for (int h = 0; h < soa_width / 2; ++h)
+        _mm_storeu_pd(s + 2 * h, _mm_sub_pd(m[h], _mm_loadu_pd(c + 2 * h)));
+#else
+    double m[soa_width];
+    for (int k = 0; k < soa_width; ++k) m[k] = nx[k] * bx[0] + ny[k] * by[0];
+    for (int w = 1; w < soa_width; ++w)
+        for (int k = 0; k < soa_width; ++k) m[k] = std::min(m[k], nx[k] * bx[w] + ny[k] * by[w]);
+    for (int k = 0; k < soa_width; ++k) s[k] = m[k] - c[k];
+#endif
+}
+
+/// What best_axis returns, from all the separations: the first edge that separates by more than
+/// alert if any (the brute-force loop stops there), else the largest (the first of equals).
+inline Axis pick_axis(const double s[soa_width], double alert) {
+    Axis best;
+    for (int k = 0; k < soa_width; ++k) { // branch-free: selects, no jumps
+        const bool better = s[k] > best.s;
+        best.s = better ? s[k] : best.s;
+        best.edge = better ? k : best.edge;
+    }
+    if (best.s > alert) // separated (rare once the pair passed step 0): the first such edge
+        for (int k = 0; k < soa_width; ++k)
+            if (s[k] > alert) return {s[k], k};
+    return best;
+}
+
 inline int next(int k, int n) {
     return k + 1 == n ? 0 : k + 1;
 }
@@ -77,20 +156,37 @@ int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, do
     double s_old = -infinity;
     const int watch_i = state.ref_body == 0 && state.ref_edge < pi.n ? state.ref_edge : -1;
     const int watch_j = state.ref_body == 1 && state.ref_edge < pj.n ? state.ref_edge : -1;
-    if (watch_i >= 0) s_old = separation(pi, watch_i, pj);
-    if (watch_j >= 0) s_old = separation(pj, watch_j, pi);
-    // Floors at most alert: an edge skipped is then never one the brute force would have stopped
-    // at either, so the cached separating axis is the same too.
-    const double floor_old = std::min(s_old, alert);
-    const Axis ai = best_axis(pi, pj, alert, watch_i, s_old, watch_i >= 0 ? floor_old : -infinity);
-    if (ai.s > alert) {
-        state.sep_body = 0;
-        state.sep_edge = static_cast<std::int16_t>(ai.edge);
-        return 0;
+    Axis ai, aj;
+    if (pi.soa != nullptr && pj.soa != nullptr) {
+        // Every edge of both (padding gives -infinity): the brute-force answer, without branches.
+        double si[soa_width], sj[soa_width];
+        separations_soa(pi.soa, pj.soa, si);
+        separations_soa(pj.soa, pi.soa, sj);
+        if (watch_i >= 0) s_old = si[watch_i];
+        if (watch_j >= 0) s_old = sj[watch_j];
+        ai = pick_axis(si, alert);
+        if (ai.s > alert) {
+            state.sep_body = 0;
+            state.sep_edge = static_cast<std::int16_t>(ai.edge);
+            return 0;
+        }
+        aj = pick_axis(sj, alert);
+    } else {
+        if (watch_i >= 0) s_old = separation(pi, watch_i, pj);
+        if (watch_j >= 0) s_old = separation(pj, watch_j, pi);
+        // Floors at most alert: an edge skipped is then never one the brute force would have
+        // stopped at either, so the cached separating axis is the same too.
+        const double floor_old = std::min(s_old, alert);
+        ai = best_axis(pi, pj, alert, watch_i, s_old, watch_i >= 0 ? floor_old : -infinity);
+        if (ai.s > alert) {
+            state.sep_body = 0;
+            state.sep_edge = static_cast<std::int16_t>(ai.edge);
+            return 0;
+        }
+        // An edge of j below ai.s changes nothing: i's edge is chosen on ties, and s_best is ai.s.
+        aj = best_axis(pj, pi, alert, watch_j, s_old,
+                       std::max(ai.s, watch_j >= 0 ? floor_old : -infinity));
     }
-    // An edge of j below ai.s changes nothing: i's edge is chosen on ties, and s_best is ai.s.
-    const Axis aj = best_axis(pj, pi, alert, watch_j, s_old,
-                              std::max(ai.s, watch_j >= 0 ? floor_old : -infinity));
     if (aj.s > alert) {
         state.sep_body = 1;
         state.sep_edge = static_cast<std::int16_t>(aj.edge);
@@ -105,7 +201,7 @@ int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, do
     if (state.ref_body >= 0 && (state.ref_body != rb || state.ref_edge != rk)) {
         const PolygonView& old = state.ref_body == 0 ? pi : pj;
         const double eps_h =
-            hysteresis >= 0.0 ? hysteresis : hysteresis_rel * (rb == 0 ? pi : pj).length[rk];
+            hysteresis >= 0.0 ? hysteresis : hysteresis_rel * length_at(rb == 0 ? pi : pj, rk);
         if (state.ref_edge < old.n && s_old >= s_best - eps_h) {
             rb = state.ref_body;
             rk = state.ref_edge;
@@ -118,24 +214,24 @@ int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, do
     const PolygonView& I = rb == 0 ? pj : pi; // owner of the incident edge
     const bool ref_is_i = rb == 0;
     const int rk1 = next(rk, R.n);
-    const Vec2 n = R.normal[rk];
-    const Vec2 a = R.vertex[rk];
-    const double L = R.length[rk];
+    const Vec2 n = normal_at(R, rk);
+    const Vec2 a = vertex_at(R, rk);
+    const double L = length_at(R, rk);
     const Vec2 t = perp(n); // (b - a) / L for a CCW polygon
 
     // 3. Incident edge: the most anti-parallel normal (ties: lower index).
     int e = 0;
-    double dmin = dot(n, I.normal[0]);
+    double dmin = dot(n, normal_at(I, 0));
     for (int m = 1; m < I.n; ++m) {
-        const double d = dot(n, I.normal[m]);
+        const double d = dot(n, normal_at(I, m));
         if (d < dmin) {
             dmin = d;
             e = m;
         }
     }
     const int e1 = next(e, I.n);
-    const Vec2 p = I.vertex[e], q = I.vertex[e1];
-    const Vec2 ne = I.normal[e];
+    const Vec2 p = vertex_at(I, e), q = vertex_at(I, e1);
+    const Vec2 ne = normal_at(I, e);
     const double sp = dot(t, p - a), sq = dot(t, q - a);
 
     // 4. Common segment [lo, hi] in the reference edge's coordinate s = t.(x - a).
@@ -174,12 +270,12 @@ int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, do
             const bool inside = low ? s_inc >= -eps_s : s_inc <= L + eps_s;
             if (inside) { // incident vertex on the reference edge: same in both modes
                 const int vk = low ? v_lo : v_hi;
-                const Vec2 v = I.vertex[vk];
+                const Vec2 v = vertex_at(I, vk);
                 const double h = dot(n, a - v);
                 if (h > -alert) emit(v + (0.5 * h) * n, n, true, h, true, rk, vk, false);
             } else { // reference vertex a (s = 0) or b (s = L) against the incident edge
                 const int vk = low ? rk : rk1;
-                const Vec2 v = R.vertex[vk];
+                const Vec2 v = vertex_at(R, vk);
                 if (mode == NormalMode::vertex_edge) {
                     const double h = dot(ne, p - v);
                     if (h > -alert) emit(v + (0.5 * h) * ne, ne, false, h, false, vk, e, false);
@@ -201,19 +297,33 @@ int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, do
         int deepest = 0;
         double hmax = -infinity;
         for (int w = 0; w < I.n; ++w) {
-            const double h = dot(n, a - I.vertex[w]);
+            const double h = dot(n, a - vertex_at(I, w));
             if (h > hmax) {
                 hmax = h;
                 deepest = w;
             }
         }
-        const Vec2 v = I.vertex[deepest];
+        const Vec2 v = vertex_at(I, deepest);
         emit(v + (0.5 * hmax) * n, n, true, hmax, true, rk, deepest, true);
     }
 
     const ContactType type = positive >= 2 ? ContactType::edge_edge : ContactType::corner_edge;
     for (int k = 0; k < count; ++k) out[k].type = type;
     return count;
+}
+
+void write_soa(const Vec2* vertex, const Vec2* normal, const double* length, int n, double* out) {
+    for (int k = 0; k < soa_width; ++k) {
+        const bool real = k < n;
+        const Vec2 v = vertex[real ? k : 0];
+        out[k] = v.x;
+        out[soa_width + k] = v.y;
+        out[2 * soa_width + k] = real ? normal[k].x : 0.0;
+        out[3 * soa_width + k] = real ? normal[k].y : 0.0;
+        out[4 * soa_width + k] = real ? dot(normal[k], vertex[k]) : infinity;
+        out[5 * soa_width + k] = real ? length[k] : 0.0;
+    }
+    for (int k = 6 * soa_width; k < soa_stride; ++k) out[k] = 0.0;
 }
 
 int collide_wall(const PolygonView& pi, Vec2 wall_point, Vec2 wall_normal, double alert,

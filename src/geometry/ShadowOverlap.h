@@ -55,7 +55,25 @@ struct PolygonView {
     /// edges which cannot hold the largest separation are skipped; the result is unchanged.
     const double* offset = nullptr;
     double inradius = 0.0;
+    /// Optional: the polygon as structure of arrays padded to soa_width (write_soa), for n <=
+    /// soa_width. With both views carrying it the SAT evaluates every edge as fixed-size,
+    /// branch-free loops the compiler vectorises, instead of the pruned loop above, whose
+    /// data-dependent branches mispredict; the result is the same bit for bit.
+    const double* soa = nullptr;
 };
+
+/// Width of the padded structure-of-arrays polygon (hexagons: no padding).
+inline constexpr int soa_width = 6;
+/// Doubles per padded polygon: x, y of the vertices, x, y of the edge normals, the edge offsets
+/// normal[k].vertex[k] and the edge lengths (each soa_width long), then padding to a multiple of
+/// 8 (a caller aligning blocks to 64 bytes keeps each on 5 cache lines).
+inline constexpr int soa_stride = (6 * soa_width + 7) / 8 * 8;
+
+/// Writes the padded structure of arrays of a polygon of n <= soa_width vertices to out
+/// (soa_stride doubles). Padding: copies of vertex 0 (a minimum over vertices is unchanged) and
+/// zero normals with an infinite offset (their separation is -infinity: never chosen). With it,
+/// collide() reads the polygon from the block only (vertex, normal and length may then be null).
+void write_soa(const Vec2* vertex, const Vec2* normal, const double* length, int n, double* out);
 
 /// How the overlap and the force direction of an end of the common segment are measured.
 enum class NormalMode : std::uint8_t {

@@ -164,6 +164,7 @@ void PolygonShadowPair::size_buffers() {
     bound_.resize(n);
     match_tol_.resize(n);
     rotation_.resize(n);
+    soa_.resize(n);
 }
 
 void PolygonShadowPair::refresh_polygons() {
@@ -190,6 +191,9 @@ void PolygonShadowPair::refresh_polygons() {
         }
         match_tol_[i] = 0.05 * shortest;
         inradius_[i] = inradius;
+        if (s.count <= soa_width)
+            write_soa(&vertex_[vertex_first_[i]], &normal_[vertex_first_[i]],
+                      &length_[vertex_first_[i]], s.count, soa_[i].value);
     }
 }
 
@@ -208,17 +212,47 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
 
     for (int i = 0; i < n; ++i) {
         const int vi0 = vertex_first_[i];
-        const PolygonView pi{
-            &vertex_[vi0], &normal_[vi0], &length_[vi0], vertex_first_[i + 1] - vi0,
-            g.x[i],        &offset_[vi0], inradius_[i]};
-        for (int p = nl.first[i]; p < nl.first[i + 1]; ++p) {
+        const int ni = vertex_first_[i + 1] - vi0;
+        // A padded polygon needs no pruning bound (the SAT then evaluates every edge): leaving
+        // its offsets out keeps the pair loop off those arrays.
+        const bool padded_i = ni <= soa_width;
+        const PolygonView pi{&vertex_[vi0],
+                             &normal_[vi0],
+                             &length_[vi0],
+                             ni,
+                             g.x[i],
+                             padded_i ? nullptr : &offset_[vi0],
+                             padded_i ? 0.0 : inradius_[i],
+                             padded_i ? soa_[i].value : nullptr};
+        const int last = nl.first[i + 1];
+        for (int p = nl.first[i]; p < last; ++p) {
             const int j = nl.partner[p];
+            // Partners are scattered in memory and the narrow phase stalls on the first read of
+            // j's block: ask for the block of the pair after next now (a hint only).
+            if (p + 2 < last) {
+                const int j2 = nl.partner[p + 2];
+                for (int line = 0; line < static_cast<int>(sizeof(SoaBlock)) / 64; ++line)
+                    __builtin_prefetch(reinterpret_cast<const char*>(&soa_[j2]) + 64 * line);
+                __builtin_prefetch(&g.x[j2]);
+                __builtin_prefetch(&g.v[j2]);
+                __builtin_prefetch(&g.f[j2], 1);
+                __builtin_prefetch(&g.omega[j2]);
+                __builtin_prefetch(&g.torque[j2], 1);
+                __builtin_prefetch(&g.mass[j2]);
+            }
             const double reach = bound_[i] + bound_[j] + alert_;
             if (norm2(g.x[j] - g.x[i]) >= reach * reach) continue;
             const int vj0 = vertex_first_[j];
-            const PolygonView pj{
-                &vertex_[vj0], &normal_[vj0], &length_[vj0], vertex_first_[j + 1] - vj0,
-                g.x[j],        &offset_[vj0], inradius_[j]};
+            const int nj = vertex_first_[j + 1] - vj0;
+            const bool padded_j = nj <= soa_width;
+            const PolygonView pj{&vertex_[vj0],
+                                 &normal_[vj0],
+                                 &length_[vj0],
+                                 nj,
+                                 g.x[j],
+                                 padded_j ? nullptr : &offset_[vj0],
+                                 padded_j ? 0.0 : inradius_[j],
+                                 padded_j ? soa_[j].value : nullptr};
             ShadowState& st = state_[p];
             const int ref_body = st.ref_body, ref_edge = st.ref_edge;
             const int count = collide(pi, pj, st, alert_, mode_, pts, hysteresis_);

@@ -92,6 +92,12 @@ private:
     std::vector<double> bound_;     ///< bounding radius of each grain now
     std::vector<double> match_tol_; ///< position tolerance for spring matching (5% shortest edge)
     std::vector<Vec2> rotation_;    ///< (cos theta, sin theta) per grain
+    /// Per grain, the padded structure of arrays of the narrow phase (PolygonView::soa), written
+    /// for grains of at most soa_width vertices; 64-byte aligned so a block spans 5 cache lines.
+    struct alignas(64) SoaBlock {
+        double value[soa_stride];
+    };
+    std::vector<SoaBlock> soa_;
 
     // Restart: springs and states keyed by grain tags, turned back into slots at the next compute
     // (the neighbour list of the restarted run need not be the one that was saved).

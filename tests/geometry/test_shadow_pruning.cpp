@@ -25,6 +25,7 @@ constexpr double pi = std::numbers::pi;
 struct Body {
     std::vector<Vec2> local, local_normal, v, normal;
     std::vector<double> length, offset;
+    std::vector<double> soa = std::vector<double>(soa_stride);
     Vec2 c;
     double inradius = 0.0;
 
@@ -49,6 +50,7 @@ struct Body {
             offset[k] = dot(normal[k], v[k] - c);
             inradius = std::min(inradius, offset[k]);
         }
+        write_soa(v.data(), normal.data(), length.data(), static_cast<int>(v.size()), soa.data());
     }
     PolygonView brute() const {
         return PolygonView{v.data(), normal.data(), length.data(), static_cast<int>(v.size()), c};
@@ -56,6 +58,10 @@ struct Body {
     PolygonView pruned() const {
         return PolygonView{v.data(), normal.data(), length.data(), static_cast<int>(v.size()),
                            c,        offset.data(), inradius};
+    }
+    PolygonView padded() const {
+        return PolygonView{v.data(), normal.data(), length.data(), static_cast<int>(v.size()),
+                           c,        nullptr,       0.0,           soa.data()};
     }
 };
 
@@ -130,4 +136,48 @@ TEST(ShadowPruning, PrunedSearchReturnsTheBruteForceAnswerBitForBit) {
     }
     EXPECT_GT(in_contact, compared / 10);
     EXPECT_GT(skipped_work, in_contact);
+}
+
+// The padded structure-of-arrays SAT (PolygonView::soa) evaluates every edge without branches:
+// it too must return the brute-force answer bit for bit, on the same walks (hexagons fill the
+// padding exactly; squares and rectangles exercise the padded vertices and edges).
+TEST(ShadowPruning, PaddedSearchReturnsTheBruteForceAnswerBitForBit) {
+    std::mt19937_64 rng(20261216);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    long long compared = 0, in_contact = 0, separated = 0;
+    for (int walk = 0; walk < 400; ++walk) {
+        Body a = polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
+        Body b = polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
+        const NormalMode mode = walk % 2 ? NormalMode::common : NormalMode::vertex_edge;
+        const double alert = walk % 3 == 0 ? 0.01 : 0.0;
+        const Vec2 origin = walk % 5 == 0 ? Vec2{1e4, -3e3} : Vec2{0.3, 0.2};
+        double ta = 2 * pi * u(rng), tb = 2 * pi * u(rng), wa = 0.02 * (u(rng) - 0.5),
+               wb = 0.02 * (u(rng) - 0.5);
+        const double reach = 4.0 * u(rng) + 2.0, dir = 2 * pi * u(rng);
+        Vec2 rel{reach * std::cos(dir), reach * std::sin(dir)};
+        const Vec2 vel = -(0.004 + 0.004 * u(rng)) * rel;
+        ShadowState brute_state, padded_state;
+        for (int step = 0; step < 400; ++step) {
+            a.place(origin, ta);
+            b.place(origin + rel, tb);
+            ShadowPoint p[4], q[4];
+            const int n = collide(a.brute(), b.brute(), brute_state, alert, mode, p);
+            const int m = collide(a.padded(), b.padded(), padded_state, alert, mode, q);
+            ASSERT_EQ(n, m) << "walk " << walk << " step " << step;
+            for (int k = 0; k < n; ++k)
+                ASSERT_TRUE(same_point(p[k], q[k])) << "walk " << walk << " step " << step;
+            ASSERT_EQ(brute_state.sep_body, padded_state.sep_body);
+            ASSERT_EQ(brute_state.sep_edge, padded_state.sep_edge);
+            ASSERT_EQ(brute_state.ref_body, padded_state.ref_body);
+            ASSERT_EQ(brute_state.ref_edge, padded_state.ref_edge);
+            ++compared;
+            in_contact += n > 0 ? 1 : 0;
+            separated += brute_state.sep_body >= 0 ? 1 : 0;
+            ta += wa;
+            tb += wb;
+            rel += vel;
+        }
+    }
+    EXPECT_GT(in_contact, compared / 10);
+    EXPECT_GT(separated, compared / 10);
 }
