@@ -253,6 +253,11 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                                  padded_j ? nullptr : &offset_[vj0],
                                  padded_j ? 0.0 : inradius_[j],
                                  padded_j ? soa_[j].value : nullptr};
+            // Before the narrow phase, which does not need it: the division and the square root
+            // then run while collide() does (after it they were a latency the point law waited
+            // for); wasted only on the pairs that turn out not to touch.
+            const double meff = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
+            const double gn = damp * std::sqrt(meff);
             ShadowState& st = state_[p];
             const int ref_body = st.ref_body, ref_edge = st.ref_edge;
             const int count = collide(pi, pj, st, alert_, mode_, pts, hysteresis_);
@@ -263,8 +268,6 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
             for (int k = 0; k < count; ++k) active += pts[k].h > 0.0 ? 1 : 0;
             if (active == 0) continue;
 
-            const double meff = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
-            const double gn = damp * std::sqrt(meff);
             const double rmin = std::min(bound_[i], bound_[j]);
             if constexpr (Friction) {
                 point_law.mu = pair_friction(g, i, j, law.mu, mu_override_);
