@@ -42,10 +42,10 @@ inline double separation(const PolygonView& a, int k, const PolygonView& b) {
             m = std::min(m, nx * b.soa[w] + ny * b.soa[soa_width + w]);
         return m - a.soa[4 * soa_width + k];
     }
-    const Vec2 nk = a.normal[k];
-    double m = dot(nk, b.vertex[0]);
-    for (int w = 1; w < b.n; ++w) m = std::min(m, dot(nk, b.vertex[w]));
-    return m - dot(nk, a.vertex[k]);
+    const Vec2 nk = normal_at(a, k);
+    double m = dot(nk, vertex_at(b, 0));
+    for (int w = 1; w < b.n; ++w) m = std::min(m, dot(nk, vertex_at(b, w)));
+    return m - dot(nk, vertex_at(a, k));
 }
 
 /// SAT over a's edges: the edge with the largest separation of b (the first of equals). Stops at
@@ -69,8 +69,8 @@ inline Axis best_axis(const PolygonView& a, const PolygonView& b, double alert, 
         if (k == watch) {
             s = s_watch;
         } else {
-            if (prune &&
-                dot(a.normal[k], d) - a.offset[k] - b.inradius + margin < std::max(best.s, floor))
+            if (prune && dot(normal_at(a, k), d) - a.offset[k] - b.inradius + margin <
+                             std::max(best.s, floor))
                 continue;
             s = separation(a, k, b);
         }
@@ -312,18 +312,21 @@ int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, do
     return count;
 }
 
-void write_soa(const Vec2* vertex, const Vec2* normal, const double* length, int n, double* out) {
-    for (int k = 0; k < soa_width; ++k) {
-        const bool real = k < n;
-        const Vec2 v = vertex[real ? k : 0];
-        out[k] = v.x;
-        out[soa_width + k] = v.y;
-        out[2 * soa_width + k] = real ? normal[k].x : 0.0;
-        out[3 * soa_width + k] = real ? normal[k].y : 0.0;
-        out[4 * soa_width + k] = real ? dot(normal[k], vertex[k]) : infinity;
-        out[5 * soa_width + k] = real ? length[k] : 0.0;
+void pad_soa(double* out, int n) {
+    for (int k = n; k < soa_width; ++k) {
+        out[k] = out[0];
+        out[soa_width + k] = out[soa_width];
+        out[2 * soa_width + k] = 0.0;
+        out[3 * soa_width + k] = 0.0;
+        out[4 * soa_width + k] = infinity;
+        out[5 * soa_width + k] = 0.0;
     }
     for (int k = 6 * soa_width; k < soa_stride; ++k) out[k] = 0.0;
+}
+
+void write_soa(const Vec2* vertex, const Vec2* normal, const double* length, int n, double* out) {
+    for (int k = 0; k < n; ++k) set_soa_edge(out, k, vertex[k], normal[k], length[k]);
+    pad_soa(out, n);
 }
 
 int collide_wall(const PolygonView& pi, Vec2 wall_point, Vec2 wall_normal, double alert,
@@ -331,7 +334,7 @@ int collide_wall(const PolygonView& pi, Vec2 wall_point, Vec2 wall_normal, doubl
     const double c = dot(wall_normal, wall_point);
     int count = 0;
     for (int k = 0; k < pi.n; ++k) {
-        const double h = c - dot(wall_normal, pi.vertex[k]);
+        const double h = c - dot(wall_normal, vertex_at(pi, k));
         if (!(h > -alert)) continue;
         int slot = count;
         if (count == 4) { // keep the four deepest (ties: lower index)
@@ -343,7 +346,7 @@ int collide_wall(const PolygonView& pi, Vec2 wall_point, Vec2 wall_normal, doubl
             ++count;
         }
         ShadowPoint& o = out[slot];
-        o.x = pi.vertex[k] + (0.5 * h) * wall_normal;
+        o.x = vertex_at(pi, k) + (0.5 * h) * wall_normal;
         o.n = -wall_normal;
         o.h = h;
         o.id = feature_pair(vertex_feature(k), edge_feature(0));

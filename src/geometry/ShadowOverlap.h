@@ -75,6 +75,19 @@ inline constexpr int soa_stride = (6 * soa_width + 7) / 8 * 8;
 /// collide() reads the polygon from the block only (vertex, normal and length may then be null).
 void write_soa(const Vec2* vertex, const Vec2* normal, const double* length, int n, double* out);
 
+/// Edge k of a padded block (what write_soa writes for a real edge), for a caller that computes
+/// the world-frame polygon straight into the block.
+inline void set_soa_edge(double* out, int k, Vec2 vertex, Vec2 normal, double length) {
+    out[k] = vertex.x;
+    out[soa_width + k] = vertex.y;
+    out[2 * soa_width + k] = normal.x;
+    out[3 * soa_width + k] = normal.y;
+    out[4 * soa_width + k] = dot(normal, vertex);
+    out[5 * soa_width + k] = length;
+}
+/// The padding of a block whose edges 0..n-1 are set (write_soa's, see there).
+void pad_soa(double* out, int n);
+
 /// How the overlap and the force direction of an end of the common segment are measured.
 enum class NormalMode : std::uint8_t {
     vertex_edge, ///< Mode B' (default): along the normal of the edge the vertex touches

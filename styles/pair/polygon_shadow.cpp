@@ -178,6 +178,20 @@ void PolygonShadowPair::refresh_polygons() {
         rotation_[i] = {c, sn};
         bound_[i] = scale * s.bounding_radius;
         double shortest = 1e300, inradius = 1e300;
+        if (s.count <= soa_width) {
+            // Straight into the padded block, which is all the narrow phase and the walls read
+            // of such a grain (the arrays below stay unwritten for it).
+            double* block = soa_[i].value;
+            for (int k = 0; k < s.count; ++k) {
+                const double len = scale * shapes.edge_length[s.first + k];
+                set_soa_edge(block, k, g.x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn),
+                             rotate(shapes.edge_normal[s.first + k], c, sn), len);
+                shortest = std::min(shortest, len);
+            }
+            pad_soa(block, s.count);
+            match_tol_[i] = 0.05 * shortest;
+            continue;
+        }
         int v = vertex_first_[i];
         for (int k = 0; k < s.count; ++k, ++v) {
             vertex_[v] = g.x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn);
@@ -191,10 +205,18 @@ void PolygonShadowPair::refresh_polygons() {
         }
         match_tol_[i] = 0.05 * shortest;
         inradius_[i] = inradius;
-        if (s.count <= soa_width)
-            write_soa(&vertex_[vertex_first_[i]], &normal_[vertex_first_[i]],
-                      &length_[vertex_first_[i]], s.count, soa_[i].value);
     }
+}
+
+inline PolygonView PolygonShadowPair::view(int i) const {
+    const int v0 = vertex_first_[i], n = vertex_first_[i + 1] - v0;
+    // A padded polygon is its block only (the SAT then evaluates every edge, so it needs no
+    // pruning bound): the pair loop stays off the other arrays.
+    if (n <= soa_width)
+        return PolygonView{nullptr,          nullptr, nullptr, n,
+                           sim_.grains.x[i], nullptr, 0.0,     soa_[i].value};
+    return PolygonView{&vertex_[v0],     &normal_[v0], &length_[v0], n,
+                       sim_.grains.x[i], &offset_[v0], inradius_[i]};
 }
 
 template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(double spring_dt) {
@@ -211,19 +233,7 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
     double xi[4] = {0.0, 0.0, 0.0, 0.0};
 
     for (int i = 0; i < n; ++i) {
-        const int vi0 = vertex_first_[i];
-        const int ni = vertex_first_[i + 1] - vi0;
-        // A padded polygon needs no pruning bound (the SAT then evaluates every edge): leaving
-        // its offsets out keeps the pair loop off those arrays.
-        const bool padded_i = ni <= soa_width;
-        const PolygonView pi{&vertex_[vi0],
-                             &normal_[vi0],
-                             &length_[vi0],
-                             ni,
-                             g.x[i],
-                             padded_i ? nullptr : &offset_[vi0],
-                             padded_i ? 0.0 : inradius_[i],
-                             padded_i ? soa_[i].value : nullptr};
+        const PolygonView pi = view(i);
         const int last = nl.first[i + 1];
         for (int p = nl.first[i]; p < last; ++p) {
             const int j = nl.partner[p];
@@ -242,17 +252,7 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
             }
             const double reach = bound_[i] + bound_[j] + alert_;
             if (norm2(g.x[j] - g.x[i]) >= reach * reach) continue;
-            const int vj0 = vertex_first_[j];
-            const int nj = vertex_first_[j + 1] - vj0;
-            const bool padded_j = nj <= soa_width;
-            const PolygonView pj{&vertex_[vj0],
-                                 &normal_[vj0],
-                                 &length_[vj0],
-                                 nj,
-                                 g.x[j],
-                                 padded_j ? nullptr : &offset_[vj0],
-                                 padded_j ? 0.0 : inradius_[j],
-                                 padded_j ? soa_[j].value : nullptr};
+            const PolygonView pj = view(j);
             // Before the narrow phase, which does not need it: the division and the square root
             // then run while collide() does (after it they were a latency the point law waited
             // for); wasted only on the pairs that turn out not to touch.
@@ -316,9 +316,7 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_walls(doub
         for (int i = 0; i < n; ++i) {
             const double coord = side < 2 ? g.x[i].x : g.x[i].y;
             if (sign * (coord - wall.position) >= bound_[i] + alert_) continue;
-            const int v0 = vertex_first_[i];
-            const PolygonView pi{&vertex_[v0], &normal_[v0], &length_[v0],
-                                 vertex_first_[i + 1] - v0, g.x[i]};
+            const PolygonView pi = view(i);
             const int count = collide_wall(pi, wall_point, inward, alert_, pts);
             int active = 0;
             for (int k = 0; k < count; ++k) active += pts[k].h > 0.0 ? 1 : 0;
