@@ -33,6 +33,10 @@
 // the edges of both (2 x 36 dot products by brute force; with PolygonView::offset, an edge that
 // the centre-distance bound rules out costs one dot product instead of six, typically 8 of the
 // 12), plus ~60 flops; a pair separated along last step's axis costs one edge (6 dot products).
+// With padded blocks (PolygonView::soa, polygons of <= 6 vertices) all 72 are evaluated, two at
+// a time with SSE2 and without branches, and the pair reads only the two blocks: on the packed
+// hexagon scene that is cheaper than the pruned loop, whose cost is mispredicted branches and
+// cache misses on five arrays per polygon, not arithmetic.
 // Measured figures: doc/validation/benchmark.md (polygons).
 #include "contact/ContactTable.h"
 #include "core/Vec2.h"
