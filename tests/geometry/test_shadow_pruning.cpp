@@ -50,7 +50,9 @@ struct Body {
             offset[k] = dot(normal[k], v[k] - c);
             inradius = std::min(inradius, offset[k]);
         }
-        write_soa(v.data(), normal.data(), length.data(), static_cast<int>(v.size()), soa.data());
+        if (v.size() <= static_cast<std::size_t>(soa_width))
+            write_soa(v.data(), normal.data(), length.data(), static_cast<int>(v.size()),
+                      soa.data());
     }
     PolygonView brute() const {
         return PolygonView{v.data(), normal.data(), length.data(), static_cast<int>(v.size()), c};
@@ -60,8 +62,9 @@ struct Body {
                            c,        offset.data(), inradius};
     }
     PolygonView padded() const {
-        return PolygonView{v.data(), normal.data(), length.data(), static_cast<int>(v.size()),
-                           c,        nullptr,       0.0,           soa.data()};
+        // No arrays: the block must be all the narrow phase reads (as in pair polygon/shadow).
+        return PolygonView{nullptr, nullptr, nullptr, static_cast<int>(v.size()),
+                           c,       nullptr, 0.0,     soa.data()};
     }
 };
 
@@ -180,4 +183,50 @@ TEST(ShadowPruning, PaddedSearchReturnsTheBruteForceAnswerBitForBit) {
     }
     EXPECT_GT(in_contact, compared / 10);
     EXPECT_GT(separated, compared / 10);
+}
+
+// A padded polygon against one too large for a block (an octagon) goes through the generic
+// search, reading the padded one through its block only: still the brute-force answer.
+TEST(ShadowPruning, PaddedAgainstUnpaddedReturnsTheBruteForceAnswerBitForBit) {
+    std::mt19937_64 rng(20261217);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<Vec2> octagon;
+    for (int k = 0; k < 8; ++k)
+        octagon.push_back({std::cos(2 * pi * k / 8 + 0.1), std::sin(2 * pi * k / 8 + 0.1)});
+    long long compared = 0, in_contact = 0;
+    for (int walk = 0; walk < 200; ++walk) {
+        Body a = polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
+        Body b(octagon);
+        const bool a_first = walk % 2 == 0;
+        const NormalMode mode = walk % 4 < 2 ? NormalMode::common : NormalMode::vertex_edge;
+        const double alert = walk % 3 == 0 ? 0.01 : 0.0;
+        double ta = 2 * pi * u(rng), tb = 2 * pi * u(rng), wa = 0.02 * (u(rng) - 0.5),
+               wb = 0.02 * (u(rng) - 0.5);
+        const double reach = 4.0 * u(rng) + 2.0, dir = 2 * pi * u(rng);
+        Vec2 rel{reach * std::cos(dir), reach * std::sin(dir)};
+        const Vec2 vel = -(0.004 + 0.004 * u(rng)) * rel;
+        ShadowState brute_state, mixed_state;
+        for (int step = 0; step < 400; ++step) {
+            a.place({0.3, 0.2}, ta);
+            b.place(Vec2{0.3, 0.2} + rel, tb);
+            ShadowPoint p[4], q[4];
+            const int n = a_first ? collide(a.brute(), b.brute(), brute_state, alert, mode, p)
+                                  : collide(b.brute(), a.brute(), brute_state, alert, mode, p);
+            const int m = a_first ? collide(a.padded(), b.pruned(), mixed_state, alert, mode, q)
+                                  : collide(b.pruned(), a.padded(), mixed_state, alert, mode, q);
+            ASSERT_EQ(n, m) << "walk " << walk << " step " << step;
+            for (int k = 0; k < n; ++k)
+                ASSERT_TRUE(same_point(p[k], q[k])) << "walk " << walk << " step " << step;
+            ASSERT_EQ(brute_state.sep_body, mixed_state.sep_body);
+            ASSERT_EQ(brute_state.sep_edge, mixed_state.sep_edge);
+            ASSERT_EQ(brute_state.ref_body, mixed_state.ref_body);
+            ASSERT_EQ(brute_state.ref_edge, mixed_state.ref_edge);
+            ++compared;
+            in_contact += n > 0 ? 1 : 0;
+            ta += wa;
+            tb += wb;
+            rel += vel;
+        }
+    }
+    EXPECT_GT(in_contact, compared / 10);
 }
