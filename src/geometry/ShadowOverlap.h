@@ -33,6 +33,10 @@
 // the edges of both (2 x 36 dot products by brute force; with PolygonView::offset, an edge that
 // the centre-distance bound rules out costs one dot product instead of six, typically 8 of the
 // 12), plus ~60 flops; a pair separated along last step's axis costs one edge (6 dot products).
+// With padded blocks (PolygonView::soa, polygons of <= 6 vertices) all 72 are evaluated, two at
+// a time with SSE2 and without branches, and the pair reads only the two blocks: on the packed
+// hexagon scene that is cheaper than the pruned loop, whose cost is mispredicted branches and
+// cache misses on five arrays per polygon, not arithmetic.
 // Measured figures: doc/validation/benchmark.md (polygons).
 #include "contact/ContactTable.h"
 #include "core/Vec2.h"
@@ -55,7 +59,38 @@ struct PolygonView {
     /// edges which cannot hold the largest separation are skipped; the result is unchanged.
     const double* offset = nullptr;
     double inradius = 0.0;
+    /// Optional: the polygon as structure of arrays padded to soa_width (write_soa), for n <=
+    /// soa_width. With both views carrying it the SAT evaluates every edge as fixed-size,
+    /// branch-free loops the compiler vectorises, instead of the pruned loop above, whose
+    /// data-dependent branches mispredict; the result is the same bit for bit.
+    const double* soa = nullptr;
 };
+
+/// Width of the padded structure-of-arrays polygon (hexagons: no padding).
+inline constexpr int soa_width = 6;
+/// Doubles per padded polygon: x, y of the vertices, x, y of the edge normals, the edge offsets
+/// normal[k].vertex[k] and the edge lengths (each soa_width long), then padding to a multiple of
+/// 8 (a caller aligning blocks to 64 bytes keeps each on 5 cache lines).
+inline constexpr int soa_stride = (6 * soa_width + 7) / 8 * 8;
+
+/// Writes the padded structure of arrays of a polygon of n <= soa_width vertices to out
+/// (soa_stride doubles). Padding: copies of vertex 0 (a minimum over vertices is unchanged) and
+/// zero normals with an infinite offset (their separation is -infinity: never chosen). With it,
+/// collide() reads the polygon from the block only (vertex, normal and length may then be null).
+void write_soa(const Vec2* vertex, const Vec2* normal, const double* length, int n, double* out);
+
+/// Edge k of a padded block (what write_soa writes for a real edge), for a caller that computes
+/// the world-frame polygon straight into the block.
+inline void set_soa_edge(double* out, int k, Vec2 vertex, Vec2 normal, double length) {
+    out[k] = vertex.x;
+    out[soa_width + k] = vertex.y;
+    out[2 * soa_width + k] = normal.x;
+    out[3 * soa_width + k] = normal.y;
+    out[4 * soa_width + k] = dot(normal, vertex);
+    out[5 * soa_width + k] = length;
+}
+/// The padding of a block whose edges 0..n-1 are set (write_soa's, see there).
+void pad_soa(double* out, int n);
 
 /// How the overlap and the force direction of an end of the common segment are measured.
 enum class NormalMode : std::uint8_t {

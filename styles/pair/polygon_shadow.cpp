@@ -164,6 +164,7 @@ void PolygonShadowPair::size_buffers() {
     bound_.resize(n);
     match_tol_.resize(n);
     rotation_.resize(n);
+    soa_.resize(n);
 }
 
 void PolygonShadowPair::refresh_polygons() {
@@ -177,6 +178,20 @@ void PolygonShadowPair::refresh_polygons() {
         rotation_[i] = {c, sn};
         bound_[i] = scale * s.bounding_radius;
         double shortest = 1e300, inradius = 1e300;
+        if (s.count <= soa_width) {
+            // Straight into the padded block, which is all the narrow phase and the walls read
+            // of such a grain (the arrays below stay unwritten for it).
+            double* block = soa_[i].value;
+            for (int k = 0; k < s.count; ++k) {
+                const double len = scale * shapes.edge_length[s.first + k];
+                set_soa_edge(block, k, g.x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn),
+                             rotate(shapes.edge_normal[s.first + k], c, sn), len);
+                shortest = std::min(shortest, len);
+            }
+            pad_soa(block, s.count);
+            match_tol_[i] = 0.05 * shortest;
+            continue;
+        }
         int v = vertex_first_[i];
         for (int k = 0; k < s.count; ++k, ++v) {
             vertex_[v] = g.x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn);
@@ -193,6 +208,17 @@ void PolygonShadowPair::refresh_polygons() {
     }
 }
 
+inline PolygonView PolygonShadowPair::view(int i) const {
+    const int v0 = vertex_first_[i], n = vertex_first_[i + 1] - v0;
+    // A padded polygon is its block only (the SAT then evaluates every edge, so it needs no
+    // pruning bound): the pair loop stays off the other arrays.
+    if (n <= soa_width)
+        return PolygonView{nullptr,          nullptr, nullptr, n,
+                           sim_.grains.x[i], nullptr, 0.0,     soa_[i].value};
+    return PolygonView{&vertex_[v0],     &normal_[v0], &length_[v0], n,
+                       sim_.grains.x[i], &offset_[v0], inradius_[i]};
+}
+
 template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(double spring_dt) {
     Grains& g = sim_.grains;
     const NeighborList& nl = sim_.neighbors;
@@ -207,18 +233,31 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
     double xi[4] = {0.0, 0.0, 0.0, 0.0};
 
     for (int i = 0; i < n; ++i) {
-        const int vi0 = vertex_first_[i];
-        const PolygonView pi{
-            &vertex_[vi0], &normal_[vi0], &length_[vi0], vertex_first_[i + 1] - vi0,
-            g.x[i],        &offset_[vi0], inradius_[i]};
-        for (int p = nl.first[i]; p < nl.first[i + 1]; ++p) {
+        const PolygonView pi = view(i);
+        const int last = nl.first[i + 1];
+        for (int p = nl.first[i]; p < last; ++p) {
             const int j = nl.partner[p];
+            // Partners are scattered in memory and the narrow phase stalls on the first read of
+            // j's block: ask for the block of the pair after next now (a hint only).
+            if (p + 2 < last) {
+                const int j2 = nl.partner[p + 2];
+                for (int line = 0; line < static_cast<int>(sizeof(SoaBlock)) / 64; ++line)
+                    __builtin_prefetch(reinterpret_cast<const char*>(&soa_[j2]) + 64 * line);
+                __builtin_prefetch(&g.x[j2]);
+                __builtin_prefetch(&g.v[j2]);
+                __builtin_prefetch(&g.f[j2], 1);
+                __builtin_prefetch(&g.omega[j2]);
+                __builtin_prefetch(&g.torque[j2], 1);
+                __builtin_prefetch(&g.mass[j2]);
+            }
             const double reach = bound_[i] + bound_[j] + alert_;
             if (norm2(g.x[j] - g.x[i]) >= reach * reach) continue;
-            const int vj0 = vertex_first_[j];
-            const PolygonView pj{
-                &vertex_[vj0], &normal_[vj0], &length_[vj0], vertex_first_[j + 1] - vj0,
-                g.x[j],        &offset_[vj0], inradius_[j]};
+            const PolygonView pj = view(j);
+            // Before the narrow phase, which does not need it: the division and the square root
+            // then run while collide() does (after it they were a latency the point law waited
+            // for); wasted only on the pairs that turn out not to touch.
+            const double meff = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
+            const double gn = damp * std::sqrt(meff);
             ShadowState& st = state_[p];
             const int ref_body = st.ref_body, ref_edge = st.ref_edge;
             const int count = collide(pi, pj, st, alert_, mode_, pts, hysteresis_);
@@ -229,8 +268,6 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
             for (int k = 0; k < count; ++k) active += pts[k].h > 0.0 ? 1 : 0;
             if (active == 0) continue;
 
-            const double meff = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
-            const double gn = damp * std::sqrt(meff);
             const double rmin = std::min(bound_[i], bound_[j]);
             if constexpr (Friction) {
                 point_law.mu = pair_friction(g, i, j, law.mu, mu_override_);
@@ -279,9 +316,7 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_walls(doub
         for (int i = 0; i < n; ++i) {
             const double coord = side < 2 ? g.x[i].x : g.x[i].y;
             if (sign * (coord - wall.position) >= bound_[i] + alert_) continue;
-            const int v0 = vertex_first_[i];
-            const PolygonView pi{&vertex_[v0], &normal_[v0], &length_[v0],
-                                 vertex_first_[i + 1] - v0, g.x[i]};
+            const PolygonView pi = view(i);
             const int count = collide_wall(pi, wall_point, inward, alert_, pts);
             int active = 0;
             for (int k = 0; k < count; ++k) active += pts[k].h > 0.0 ? 1 : 0;
