@@ -91,6 +91,7 @@ void expect_same_array(vtkAbstractArray* a, vtkAbstractArray* b, const std::stri
     ASSERT_EQ(a->GetNumberOfValues(), b->GetNumberOfValues()) << what;
     const auto bytes = static_cast<std::size_t>(a->GetNumberOfValues()) *
                        static_cast<std::size_t>(a->GetDataTypeSize());
+    if (bytes == 0) return; // an empty array may have no storage: memcmp(nullptr, ...) is UB
     EXPECT_EQ(std::memcmp(a->GetVoidPointer(0), b->GetVoidPointer(0), bytes), 0)
         << what << " differs";
 }
