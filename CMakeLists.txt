@@ -54,29 +54,36 @@ endif()
 # The engine and interpreter.
 file(GLOB_RECURSE GRANULA_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM GRANULA_CORE_SOURCES ${PROJECT_SOURCE_DIR}/src/main.cpp)
+# src/output/vtk/ needs VTK and libdeflate: its own library, so the engine links neither.
+set(GRANULA_VTK_SOURCES ${GRANULA_CORE_SOURCES})
+list(FILTER GRANULA_CORE_SOURCES EXCLUDE REGEX "/src/output/vtk/")
+list(FILTER GRANULA_VTK_SOURCES INCLUDE REGEX "/src/output/vtk/")
 add_library(granula_core STATIC ${GRANULA_CORE_SOURCES})
 target_include_directories(granula_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
-# libdeflate is used by styles/dump only, but the executables take the styles as objects and link
-# granula_core, so it comes with the core.
-target_link_libraries(granula_core PUBLIC granula_flags fmt::fmt Eigen3::Eigen ZLIB::ZLIB
-                                          PkgConfig::LIBDEFLATE)
+target_link_libraries(granula_core PUBLIC granula_flags fmt::fmt Eigen3::Eigen ZLIB::ZLIB)
 target_compile_definitions(granula_core PUBLIC GRANULA_VERSION="${PROJECT_VERSION}")
 # Only this file: fast-math makes glibc declare its vector sin/cos (libmvec); see the file.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/grains/Orientation.cpp
                             PROPERTIES COMPILE_OPTIONS "-ffast-math")
 
+# VTK helpers of dump vtk (the libdeflate compressor). The executables take the styles as objects,
+# so they link this library themselves.
+add_library(granula_vtk STATIC ${GRANULA_VTK_SOURCES})
+target_link_libraries(granula_vtk PUBLIC granula_core ${VTK_LIBRARIES} PkgConfig::LIBDEFLATE)
+set_target_properties(granula_vtk PROPERTIES NO_SYSTEM_FROM_IMPORTED OFF)
+
 # Styles register themselves from their own files. They are an OBJECT library so that the linker
 # never drops a registration: every object goes into every executable that uses them.
 file(GLOB_RECURSE GRANULA_STYLE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/styles/*.cpp)
 add_library(granula_styles OBJECT ${GRANULA_STYLE_SOURCES})
-target_link_libraries(granula_styles PUBLIC granula_core ${VTK_LIBRARIES} Threads::Threads)
+target_link_libraries(granula_styles PUBLIC granula_core granula_vtk ${VTK_LIBRARIES} Threads::Threads)
 set_target_properties(granula_styles PROPERTIES NO_SYSTEM_FROM_IMPORTED OFF)
 # The list of style files, so a test can check that each one registered a name.
 string(REPLACE ";" "\n" GRANULA_STYLE_LIST "${GRANULA_STYLE_SOURCES}")
 file(WRITE ${PROJECT_BINARY_DIR}/style_files.txt "${GRANULA_STYLE_LIST}\n")
 
 add_executable(granula ${PROJECT_SOURCE_DIR}/src/main.cpp $<TARGET_OBJECTS:granula_styles>)
-target_link_libraries(granula PRIVATE granula_core ${VTK_LIBRARIES})
+target_link_libraries(granula PRIVATE granula_core granula_vtk ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS granula_styles granula MODULES ${VTK_LIBRARIES})
 
 if(GRANULA_TESTS)
@@ -86,5 +93,5 @@ endif()
 
 # Benchmark driver (tools/bench): not a test; see tools/bench/README.md.
 add_executable(granula_bench tools/bench/granula_bench.cpp $<TARGET_OBJECTS:granula_styles>)
-target_link_libraries(granula_bench PRIVATE granula_core ${VTK_LIBRARIES})
+target_link_libraries(granula_bench PRIVATE granula_core granula_vtk ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS granula_bench MODULES ${VTK_LIBRARIES})

@@ -3,10 +3,10 @@
 #include "output/AtomicFile.h"
 #include "output/Outline.h"
 #include "run/Simulation.h"
+#include "src/output/vtk/DeflateCompressor.h"
 #include "styles/compute/contact_pairs.h"
 #include "styles/compute/coordination.h"
 #include "styles/compute/s2.h"
-#include "styles/dump/DeflateCompressor.h"
 
 #include <vtkAOSDataArrayTemplate.h>
 #include <vtkCellArray.h>

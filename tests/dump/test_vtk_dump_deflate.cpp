@@ -3,7 +3,7 @@
 // off` snapshot of the same state, and every compressed block is plain zlib (zlib's own
 // uncompress() restores the uncompressed file's bytes). The compressor itself: its class name,
 // its level mapping, and round trips through stock zlib in both directions.
-#include "styles/dump/DeflateCompressor.h"
+#include "src/output/vtk/DeflateCompressor.h"
 #include "styles/dump/vtk.h"
 #include "support/Scene.h"
 #include "support/TempDir.h"

@@ -1,4 +1,4 @@
-#include "styles/dump/DeflateCompressor.h"
+#include "src/output/vtk/DeflateCompressor.h"
 
 #include <algorithm>
 #include <libdeflate.h>
