@@ -320,6 +320,19 @@ vtkSmartPointer<vtkIdTypeArray> VtkDump::pooled_ids(std::size_t values) {
     return pooled<vtkIdTypeArray>(nullptr, 1, values);
 }
 
+vtkSmartPointer<vtkCellArray> VtkDump::separate_lines(std::size_t n) {
+    auto offset_array = pooled_ids(n + 1), connectivity_array = pooled_ids(2 * n);
+    vtkIdType* offsets = offset_array->GetPointer(0);
+    vtkIdType* connectivity = connectivity_array->GetPointer(0);
+    offsets[0] = 0;
+    for (std::size_t c = 0; c < n; ++c) {
+        connectivity[2 * c] = static_cast<vtkIdType>(2 * c);
+        connectivity[2 * c + 1] = static_cast<vtkIdType>(2 * c + 1);
+        offsets[c + 1] = static_cast<vtkIdType>(2 * (c + 1));
+    }
+    return make_cells(offset_array, connectivity_array);
+}
+
 vtkSmartPointer<vtkPolyData> VtkDump::build(Block b) {
     // Shapes defined after the last run must not meet a stale cache.
     if (outlines_.size() > sim_.shapes.count()) outlines_.clear(), outline_segments_.clear();
@@ -481,11 +494,6 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::contacts_data() {
     auto points = pooled_array<Real>("Points", 3, 2 * ncells);
     auto point_fn = pooled_array<Real>("fn", 1, 2 * ncells);
     Real* p = points->GetPointer(0);
-    auto offset_array = pooled_ids(selected.size() + 1),
-         connectivity_array = pooled_ids(2 * selected.size());
-    vtkIdType* offsets = offset_array->GetPointer(0);
-    vtkIdType* connectivity = connectivity_array->GetPointer(0);
-    offsets[0] = 0;
     auto fn = pooled_array<Real>("fn", 1, ncells);
     auto ft = pooled_array<Real>("ft", 1, ncells);
     auto force = pooled_array<Real>("force", 3, ncells);
@@ -510,9 +518,6 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::contacts_data() {
         p[6 * c + 5] = 0;
         point_fn->SetValue(2 * cell, static_cast<Real>(cp.fn));
         point_fn->SetValue(2 * cell + 1, static_cast<Real>(cp.fn));
-        connectivity[2 * c] = 2 * cell;
-        connectivity[2 * c + 1] = 2 * cell + 1;
-        offsets[c + 1] = static_cast<vtkIdType>(2 * (c + 1));
         const Vec2 f = cp.force();
         fn->SetValue(cell, static_cast<Real>(cp.fn));
         ft->SetValue(cell, static_cast<Real>(cp.ft));
@@ -534,7 +539,7 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::contacts_data() {
     auto pts = vtkSmartPointer<vtkPoints>::New();
     pts->SetData(points);
     data->SetPoints(pts);
-    data->SetLines(make_cells(offset_array, connectivity_array));
+    data->SetLines(separate_lines(selected.size()));
     vtkCellData* cd = data->GetCellData();
     for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
              fn, ft, force, normal, overlap, type, cls, sliding, id1, id2, wall})
@@ -551,11 +556,6 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::walls_data() {
             if (box.wall[s].exists) sides.push_back(s);
     const auto ncells = static_cast<vtkIdType>(sides.size());
     auto points = pooled_array<Real>("Points", 3, 2 * ncells);
-    auto offset_array = pooled_ids(sides.size() + 1),
-         connectivity_array = pooled_ids(2 * sides.size());
-    vtkIdType* offsets = offset_array->GetPointer(0);
-    vtkIdType* connectivity = connectivity_array->GetPointer(0);
-    offsets[0] = 0;
     auto side = pooled_array<int>("side", 1, ncells);
     auto force = pooled_array<Real>("force", 1, ncells);
     auto shear = pooled_array<Real>("shear", 1, ncells);
@@ -577,9 +577,6 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::walls_data() {
         points->SetTypedTuple(
             2 * cell + 1,
             std::array<Real, 3>{static_cast<Real>(b.x), static_cast<Real>(b.y), 0}.data());
-        connectivity[2 * c] = 2 * cell;
-        connectivity[2 * c + 1] = 2 * cell + 1;
-        offsets[c + 1] = 2 * (cell + 1);
         const Wall& w = box.wall[s];
         const Vec2 nrm = Box::normal(s);
         side->SetValue(cell, s);
@@ -596,7 +593,7 @@ template <class Real> vtkSmartPointer<vtkPolyData> VtkDump::walls_data() {
     auto pts = vtkSmartPointer<vtkPoints>::New();
     pts->SetData(points);
     data->SetPoints(pts);
-    data->SetLines(make_cells(offset_array, connectivity_array));
+    data->SetLines(separate_lines(sides.size()));
     vtkCellData* cd = data->GetCellData();
     for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{side, force, shear, stress,
                                                                         velocity, normal, contacts})

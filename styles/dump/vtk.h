@@ -70,6 +70,7 @@
 
 class vtkPolyData;
 class vtkIdTypeArray;
+class vtkCellArray;
 template <class T> class vtkAOSDataArrayTemplate;
 
 namespace granula {
@@ -128,6 +129,8 @@ private:
     vtkSmartPointer<vtkAOSDataArrayTemplate<T>> pooled_array(const char* name, int components,
                                                              vtkIdType tuples);
     vtkSmartPointer<vtkIdTypeArray> pooled_ids(std::size_t values);
+    /// n separate lines, line c from point 2c to point 2c + 1 (contacts, walls), from the pool.
+    vtkSmartPointer<vtkCellArray> separate_lines(std::size_t n);
     template <class Real> vtkSmartPointer<vtkPolyData> grains_data();
     template <class Real> vtkSmartPointer<vtkPolyData> contacts_data();
     template <class Real> vtkSmartPointer<vtkPolyData> walls_data();
