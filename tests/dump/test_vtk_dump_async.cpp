@@ -6,6 +6,7 @@
 #include "output/Output.h"
 #include "run/Simulation.h"
 #include "styles/dump/vtk.h"
+#include "support/ChildProcess.h"
 #include "support/Scene.h"
 #include "support/TempDir.h"
 
@@ -266,33 +267,6 @@ TEST(VtkDumpAsync, WriterFailureEndsTheRunWithAnError) {
     EXPECT_NE(at_end.find("dump d: the snapshot of step 0 was not written"), std::string::npos)
         << at_end;
     EXPECT_EQ(last.sim().step, 5);
-}
-
-/// Starts the granula binary on `deck` in `dir` (log in dir/log.txt); returns its pid.
-pid_t start_granula(const fs::path& dir, const std::string& deck) {
-    std::ofstream(dir / "deck.in") << deck;
-    const pid_t pid = fork();
-    if (pid == 0) {
-        if (chdir(dir.c_str()) != 0) _exit(126);
-        if (!freopen("stdout.txt", "w", stdout) || !freopen("stderr.txt", "w", stderr)) _exit(126);
-        execl(GRANULA_BINARY, "granula", "-in", "deck.in", "-log", "log.txt", "-screen", "none",
-              static_cast<char*>(nullptr));
-        _exit(127);
-    }
-    return pid;
-}
-
-/// The child's wait status, or -1 (after killing it) when it has not ended within `seconds`.
-int wait_status(pid_t pid, double seconds) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    int status = 0;
-    while (std::chrono::steady_clock::now() < end) {
-        if (waitpid(pid, &status, WNOHANG) == pid) return status;
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-    return -1;
 }
 
 TEST(VtkDumpAsync, WriterFailureGivesANonZeroExitStatus) {

@@ -6,6 +6,7 @@
 #include "output/Output.h"
 #include "restart/Restart.h"
 #include "run/Simulation.h"
+#include "support/ChildProcess.h"
 #include "support/TempDir.h"
 
 #include <gtest/gtest.h>
@@ -97,33 +98,6 @@ TEST(FailureHandling, UnstableTimeStepIsCaught) {
     EXPECT_EQ(reader.sim().grains.count(), 40u);
 }
 
-/// Starts the real binary on `deck` in `dir` (log in dir/log.txt); returns its pid.
-pid_t spawn(const fs::path& dir, const std::string& deck) {
-    std::ofstream(dir / "deck.in") << deck;
-    const pid_t pid = fork();
-    if (pid == 0) {
-        if (chdir(dir.c_str()) != 0) _exit(126);
-        if (!freopen("stdout.txt", "w", stdout) || !freopen("stderr.txt", "w", stderr)) _exit(126);
-        execl(GRANULA_BINARY, "granula", "-in", "deck.in", "-log", "log.txt", "-screen", "none",
-              static_cast<char*>(nullptr));
-        _exit(127);
-    }
-    return pid;
-}
-
-/// Waits for the child at most `seconds`; kills it (and returns -1) when it does not end.
-int wait_for(pid_t pid, double seconds) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    int status = 0;
-    while (std::chrono::steady_clock::now() < end) {
-        if (waitpid(pid, &status, WNOHANG) == pid) return status;
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-    return -1;
-}
-
 std::string read_text(const fs::path& p) {
     std::ifstream in(p);
     std::ostringstream s;
@@ -133,7 +107,8 @@ std::string read_text(const fs::path& p) {
 
 void expect_clean_stop(int signal, const char* name) {
     TempDir dir(name);
-    const pid_t pid = spawn(dir.path, scene(2e-5) + "restart 500 ck.*.restart\nrun 1000000000\n");
+    const pid_t pid =
+        test::start_granula(dir.path, scene(2e-5) + "restart 500 ck.*.restart\nrun 1000000000\n");
     ASSERT_GT(pid, 0);
     // Running: the first checkpoint exists (the handlers are installed before the deck runs).
     const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -141,7 +116,7 @@ void expect_clean_stop(int signal, const char* name) {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
     ASSERT_TRUE(fs::exists(dir.path / "ck.500.restart")) << read_text(dir.path / "log.txt");
     kill(pid, signal);
-    const int status = wait_for(pid, 60);
+    const int status = test::wait_status(pid, 60);
     ASSERT_NE(status, -1) << "the child did not stop on " << name;
     ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping cleanly";
     EXPECT_NE(WEXITSTATUS(status), 0);
