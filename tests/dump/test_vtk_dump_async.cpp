@@ -7,6 +7,7 @@
 #include "run/Simulation.h"
 #include "styles/dump/vtk.h"
 #include "support/ChildProcess.h"
+#include "support/Deck.h"
 #include "support/Scene.h"
 #include "support/TempDir.h"
 
@@ -83,30 +84,6 @@ void expect_no_temporary(const fs::path& dir) {
     for (const auto& e : fs::directory_iterator(dir))
         EXPECT_NE(e.path().filename().string().front(), '.') << "left: " << e.path();
 }
-
-/// Deck lines run one by one in this process.
-struct Deck {
-    Output out;
-    std::unique_ptr<Interpreter> in;
-    Deck() {
-        out.set_screen("none");
-        in = std::make_unique<Interpreter>(out);
-    }
-    void run(const std::string& lines) {
-        std::istringstream text(lines);
-        for (std::string line; std::getline(text, line);)
-            if (!line.empty()) in->one(line);
-    }
-    Simulation& sim() { return in->sim(); }
-    std::string error(const std::string& lines) {
-        try {
-            run(lines);
-        } catch (const std::exception& e) {
-            return e.what();
-        }
-        return "no error";
-    }
-};
 
 /// 40 trimers falling on the floor (dt well below sqrt(m_min/k_n) ~ 2e-4 s).
 const std::string falling_trimers = "units si\n"

@@ -6,6 +6,7 @@
 #include "input/Interpreter.h"
 #include "output/Output.h"
 #include "run/Simulation.h"
+#include "support/Deck.h"
 
 #include <gtest/gtest.h>
 
@@ -19,16 +20,7 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-struct Deck {
-    Output out;
-    std::unique_ptr<Interpreter> in;
-    Deck() {
-        out.set_screen("none");
-        in = std::make_unique<Interpreter>(out);
-    }
-    void run(const std::string& line) { in->one(line); }
-    Simulation& sim() { return in->sim(); }
-};
+using test::Deck;
 
 std::unique_ptr<Deck> sample(int n, double alpha, long long seed, double L = 2.5) {
     auto d = std::make_unique<Deck>();

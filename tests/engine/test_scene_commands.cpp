@@ -4,6 +4,7 @@
 #include "output/Output.h"
 #include "run/Simulation.h"
 #include "styles/pair/clump.h"
+#include "support/Deck.h"
 
 #include <gtest/gtest.h>
 
@@ -14,24 +15,7 @@
 namespace granula {
 namespace {
 
-struct Deck {
-    Output out;
-    std::unique_ptr<Interpreter> in;
-    Deck() {
-        out.set_screen("none");
-        in = std::make_unique<Interpreter>(out);
-    }
-    void run(const std::string& line) { in->one(line); }
-    Simulation& sim() { return in->sim(); }
-    /// The error message of a line that must fail ("no error" when it did not).
-    std::string error(const std::string& line) {
-        try {
-            in->one(line);
-        } catch (const std::exception& e) {
-            return e.what();
-        }
-        return "no error";
-    }
+struct Deck : test::Deck {
     void scene() {
         run("units si");
         run("dimension 2");

@@ -3,6 +3,7 @@
 #include "input/Interpreter.h"
 #include "output/Output.h"
 #include "run/Simulation.h"
+#include "support/Deck.h"
 
 #include <gtest/gtest.h>
 
@@ -16,24 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Deck {
-    Output out;
-    std::unique_ptr<Interpreter> in;
-    Deck() {
-        out.set_screen("none");
-        in = std::make_unique<Interpreter>(out);
-    }
-    void run(const std::string& line) { in->one(line); }
-    Simulation& sim() { return in->sim(); }
-    std::string error(const std::string& line) {
-        try {
-            in->one(line);
-        } catch (const std::exception& e) {
-            return e.what();
-        }
-        return "no error";
-    }
-};
+using test::Deck;
 
 fs::path scratch(const std::string& name) {
     const fs::path dir =

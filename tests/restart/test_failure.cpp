@@ -7,6 +7,7 @@
 #include "restart/Restart.h"
 #include "run/Simulation.h"
 #include "support/ChildProcess.h"
+#include "support/Deck.h"
 #include "support/TempDir.h"
 
 #include <gtest/gtest.h>
@@ -27,28 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::TempDir;
 
-struct Deck {
-    Output out;
-    std::unique_ptr<Interpreter> in;
-    Deck() {
-        out.set_screen("none");
-        in = std::make_unique<Interpreter>(out);
-    }
-    void run(const std::string& lines) {
-        std::istringstream text(lines);
-        for (std::string line; std::getline(text, line);)
-            if (!line.empty()) in->one(line);
-    }
-    Simulation& sim() { return in->sim(); }
-    std::string error(const std::string& lines) {
-        try {
-            run(lines);
-        } catch (const std::exception& e) {
-            return e.what();
-        }
-        return "no error";
-    }
-};
+using test::Deck;
 
 /// Trimers falling on the floor; kn = 1e5 N/m gives sqrt(m_min/k_n) ~ 2e-4 s for these grains.
 std::string scene(double dt) {

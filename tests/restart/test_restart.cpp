@@ -8,6 +8,7 @@
 #include "restart/Restart.h"
 #include "run/Simulation.h"
 #include "styles/pair/clump.h"
+#include "support/Deck.h"
 #include "support/TempDir.h"
 
 #include <gtest/gtest.h>
@@ -25,33 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::TempDir;
 
-struct Deck {
-    Output out;
-    std::unique_ptr<Interpreter> in;
-    Deck() {
-        out.set_screen("none");
-        in = std::make_unique<Interpreter>(out);
-    }
-    void run(const std::string& lines) {
-        std::string line;
-        for (char c : lines + "\n")
-            if (c == '\n') {
-                if (!line.empty()) in->one(line);
-                line.clear();
-            } else {
-                line += c;
-            }
-    }
-    Simulation& sim() { return in->sim(); }
-    std::string error(const std::string& line) {
-        try {
-            run(line);
-        } catch (const std::exception& e) {
-            return e.what();
-        }
-        return "no error";
-    }
-};
+using test::Deck;
 
 /// Frictional trimers falling under gravity in a box: contacts, springs, wall contacts and
 /// neighbour rebuilds all happen within a few thousand steps.
