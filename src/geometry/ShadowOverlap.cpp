@@ -22,15 +22,16 @@ struct Axis {
 // The polygon's data, from the padded block when there is one: a pair that reads only the two
 // blocks touches ~10 cache lines instead of ~20 spread over five arrays (the scene's pair loop
 // is bound by those misses). The values are the same doubles either way.
-inline Vec2 vertex_at(const PolygonView& p, int k) {
-    return p.soa != nullptr ? Vec2{p.soa[k], p.soa[soa_width + k]} : p.vertex[k];
+// Padded: the caller knows that p has its block (collide_pair<true>).
+template <bool Padded = false> inline Vec2 vertex_at(const PolygonView& p, int k) {
+    return Padded || p.soa != nullptr ? Vec2{p.soa[k], p.soa[soa_width + k]} : p.vertex[k];
 }
-inline Vec2 normal_at(const PolygonView& p, int k) {
-    return p.soa != nullptr ? Vec2{p.soa[2 * soa_width + k], p.soa[3 * soa_width + k]}
-                            : p.normal[k];
+template <bool Padded = false> inline Vec2 normal_at(const PolygonView& p, int k) {
+    return Padded || p.soa != nullptr ? Vec2{p.soa[2 * soa_width + k], p.soa[3 * soa_width + k]}
+                                      : p.normal[k];
 }
-inline double length_at(const PolygonView& p, int k) {
-    return p.soa != nullptr ? p.soa[5 * soa_width + k] : p.length[k];
+template <bool Padded = false> inline double length_at(const PolygonView& p, int k) {
+    return Padded || p.soa != nullptr ? p.soa[5 * soa_width + k] : p.length[k];
 }
 
 /// Separation of b's vertices from edge k of a.
@@ -121,19 +122,104 @@ inline void separations_soa(const double* a, const double* b, double s[soa_width
 #endif
 }
 
+/// The first index of the largest of six values (the loop `if (v[k] > best)`), by a reduction
+/// and one comparison against it: a dozen instructions instead of a chain of selects. -1 when
+/// there is none (all NaN, or all -infinity: the loop's answer is then index 0 and -infinity).
+inline int first_largest(const double v[soa_width]) {
+#if defined(__SSE2__)
+    static_assert(soa_width == 6);
+    const __m128d a = _mm_loadu_pd(v), b = _mm_loadu_pd(v + 2), c = _mm_loadu_pd(v + 4);
+    __m128d m = _mm_max_pd(_mm_max_pd(a, b), c);
+    m = _mm_max_pd(m, _mm_unpackhi_pd(m, m));
+    m = _mm_unpacklo_pd(m, m);
+    const int mask = _mm_movemask_pd(_mm_cmpeq_pd(a, m)) |
+                     (_mm_movemask_pd(_mm_cmpeq_pd(b, m)) << 2) |
+                     (_mm_movemask_pd(_mm_cmpeq_pd(c, m)) << 4);
+    return mask != 0 && v[__builtin_ctz(static_cast<unsigned>(mask))] > -infinity
+               ? __builtin_ctz(static_cast<unsigned>(mask))
+               : -1;
+#else
+    int best = -1;
+    double top = -infinity;
+    for (int k = 0; k < soa_width; ++k)
+        if (v[k] > top) {
+            top = v[k];
+            best = k;
+        }
+    return best;
+#endif
+}
+
 /// What best_axis returns, from all the separations: the first edge that separates by more than
 /// alert if any (the brute-force loop stops there), else the largest (the first of equals).
 inline Axis pick_axis(const double s[soa_width], double alert) {
-    Axis best;
-    for (int k = 0; k < soa_width; ++k) { // branch-free: selects, no jumps
-        const bool better = s[k] > best.s;
-        best.s = better ? s[k] : best.s;
-        best.edge = better ? k : best.edge;
+    const int k = first_largest(s);
+    if (k < 0) { // no value above -infinity (or NaNs): what the loop over the edges gives
+        Axis best;
+        for (int m = 0; m < soa_width; ++m)
+            if (s[m] > best.s) best = {s[m], m};
+        return best;
     }
-    if (best.s > alert) // separated (rare once the pair passed step 0): the first such edge
-        for (int k = 0; k < soa_width; ++k)
-            if (s[k] > alert) return {s[k], k};
-    return best;
+    if (s[k] > alert) // separated (rare once the pair passed step 0): the first such edge
+        for (int m = 0; m < soa_width; ++m)
+            if (s[m] > alert) return {s[m], m};
+    return {s[k], k};
+}
+
+/// separation() of edge ka of a against b and of edge kc of c against d, in the two lanes of one
+/// register: the same products, sums and minimum as the scalar code, so the same values.
+inline void separation_pair_soa(const double* a, int ka, const double* b, const double* c, int kc,
+                                const double* d, double& s_ab, double& s_cd) {
+#if defined(__SSE2__)
+    const __m128d nx = _mm_set_pd(c[2 * soa_width + kc], a[2 * soa_width + ka]);
+    const __m128d ny = _mm_set_pd(c[3 * soa_width + kc], a[3 * soa_width + ka]);
+    __m128d m = _mm_add_pd(_mm_mul_pd(nx, _mm_set_pd(d[0], b[0])),
+                           _mm_mul_pd(ny, _mm_set_pd(d[soa_width], b[soa_width])));
+    for (int w = 1; w < soa_width; ++w) {
+        const __m128d x = _mm_set_pd(d[w], b[w]);
+        const __m128d y = _mm_set_pd(d[soa_width + w], b[soa_width + w]);
+        m = _mm_min_pd(_mm_add_pd(_mm_mul_pd(nx, x), _mm_mul_pd(ny, y)), m);
+    }
+    m = _mm_sub_pd(m, _mm_set_pd(c[4 * soa_width + kc], a[4 * soa_width + ka]));
+    s_ab = _mm_cvtsd_f64(m);
+    s_cd = _mm_cvtsd_f64(_mm_unpackhi_pd(m, m));
+#else
+    const auto one = [](const double* p, int k, const double* q) {
+        const double nx = p[2 * soa_width + k], ny = p[3 * soa_width + k];
+        double m = nx * q[0] + ny * q[soa_width];
+        for (int w = 1; w < soa_width; ++w) m = std::min(m, nx * q[w] + ny * q[soa_width + w]);
+        return m - p[4 * soa_width + k];
+    };
+    s_ab = one(a, ka, b);
+    s_cd = one(c, kc, d);
+#endif
+}
+
+/// Certifies the search just done (ShadowState::expiry): the largest separation s1 (edge `top`
+/// of the 12, i's edges then j's), the next largest edge as the second candidate, and the third
+/// largest s3. Each separation changes by at most the motion of the two grains, which their
+/// clocks add up, so while the clocks have advanced by less than (s1 - s3) / 2 no third edge
+/// can reach either candidate, and evaluating the two decides exactly.
+inline void certify(const double s[2 * soa_width], int top, double clock, const double* a,
+                    const double* b, ShadowState& state) {
+    int second = -1;
+    double s2 = -infinity;
+    for (int k = 0; k < 2 * soa_width; ++k)
+        if (k != top && s[k] > s2) {
+            s2 = s[k];
+            second = k;
+        }
+    double s3 = -infinity;
+    for (int k = 0; k < 2 * soa_width; ++k)
+        if (k != top && k != second) s3 = std::max(s3, s[k]);
+    if (second < 0 || !(s[top] > s3)) return;
+    // Rounding of the separations (a few ulp of the coordinates) and of the clocks.
+    const double margin = 1e-13 * (std::abs(a[0]) + std::abs(a[soa_width]) + std::abs(b[0]) +
+                                   std::abs(b[soa_width]) + std::abs(clock)) +
+                          1e-9 * (s[top] - s3);
+    state.candidate[0] = static_cast<std::int8_t>(top);
+    state.candidate[1] = static_cast<std::int8_t>(second);
+    state.expiry = clock + 0.5 * (s[top] - s3) - margin;
 }
 
 inline int next(int k, int n) {
@@ -142,8 +228,14 @@ inline int next(int k, int n) {
 
 } // namespace
 
-int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, double alert,
-            NormalMode mode, ShadowPoint out[4], double hysteresis) {
+namespace {
+
+/// collide() for two padded polygons (Padded: both views carry their blocks, which is then all
+/// that is read) or any others: one body, compiled twice, so that the padded pairs of the hot
+/// loop test nothing about their layout.
+template <bool Padded>
+int collide_pair(const PolygonView& pi, const PolygonView& pj, ShadowState& state, double alert,
+                 NormalMode mode, ShadowPoint out[4], double hysteresis) {
     // 0. Temporal coherence: still separated along last step's axis?
     if (state.sep_body >= 0) {
         const PolygonView& a = state.sep_body == 0 ? pi : pj;
@@ -157,20 +249,55 @@ int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, do
     const int watch_i = state.ref_body == 0 && state.ref_edge < pi.n ? state.ref_edge : -1;
     const int watch_j = state.ref_body == 1 && state.ref_edge < pj.n ? state.ref_edge : -1;
     Axis ai, aj;
-    if (pi.soa != nullptr && pj.soa != nullptr) {
-        // Every edge of both (padding gives -infinity): the brute-force answer, without branches.
-        double si[soa_width], sj[soa_width];
-        separations_soa(pi.soa, pj.soa, si);
-        separations_soa(pj.soa, pi.soa, sj);
-        if (watch_i >= 0) s_old = si[watch_i];
-        if (watch_j >= 0) s_old = sj[watch_j];
-        ai = pick_axis(si, alert);
-        if (ai.s > alert) {
-            state.sep_body = 0;
-            state.sep_edge = static_cast<std::int16_t>(ai.edge);
-            return 0;
+    if constexpr (Padded) {
+        const double clock = pi.soa[soa_clock] + pj.soa[soa_clock];
+        bool certified = clock < state.expiry; // false without clocks (NaN) or certificate
+        if (certified) {
+            // Only the two candidates can hold the largest separation (ShadowState::expiry):
+            // their exact values decide as the full search would.
+            const int c0 = state.candidate[0], c1 = state.candidate[1];
+            double v0 = 0.0, v1 = 0.0;
+            separation_pair_soa(c0 < soa_width ? pi.soa : pj.soa, c0 % soa_width,
+                                c0 < soa_width ? pj.soa : pi.soa, c1 < soa_width ? pi.soa : pj.soa,
+                                c1 % soa_width, c1 < soa_width ? pj.soa : pi.soa, v0, v1);
+            certified = !(v0 > alert) && !(v1 > alert); // else the full search's first axis
+            // Each side's largest among the candidates, the lower index first on equals; a
+            // side without a candidate has none above the other side's.
+            ai = Axis{};
+            aj = Axis{};
+            const auto consider = [](Axis& a, double v, int k) {
+                if (v > a.s || (v == a.s && k < a.edge)) a = {v, k};
+            };
+            consider(c0 < soa_width ? ai : aj, v0, c0 % soa_width);
+            consider(c1 < soa_width ? ai : aj, v1, c1 % soa_width);
+            const int watch = watch_i >= 0 ? watch_i : watch_j >= 0 ? soa_width + watch_j : -1;
+            if (watch >= 0)
+                s_old = watch == c0    ? v0
+                        : watch == c1  ? v1
+                        : watch_i >= 0 ? separation(pi, watch_i, pj)
+                                       : separation(pj, watch_j, pi);
         }
-        aj = pick_axis(sj, alert);
+        if (!certified) {
+            // Every edge of both (padding gives -infinity): the brute-force answer, no branches.
+            double s12[2 * soa_width];
+            double* si = s12;
+            double* sj = s12 + soa_width;
+            separations_soa(pi.soa, pj.soa, si);
+            separations_soa(pj.soa, pi.soa, sj);
+            if (watch_i >= 0) s_old = si[watch_i];
+            if (watch_j >= 0) s_old = sj[watch_j];
+            state.expiry = -infinity;
+            ai = pick_axis(si, alert);
+            if (ai.s > alert) {
+                state.sep_body = 0;
+                state.sep_edge = static_cast<std::int16_t>(ai.edge);
+                return 0;
+            }
+            aj = pick_axis(sj, alert);
+            if (!(aj.s > alert))
+                certify(s12, ai.s >= aj.s ? ai.edge : soa_width + aj.edge, clock, pi.soa, pj.soa,
+                        state);
+        }
     } else {
         if (watch_i >= 0) s_old = separation(pi, watch_i, pj);
         if (watch_j >= 0) s_old = separation(pj, watch_j, pi);
@@ -200,8 +327,9 @@ int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, do
     int rk = rb == 0 ? ai.edge : aj.edge;
     if (state.ref_body >= 0 && (state.ref_body != rb || state.ref_edge != rk)) {
         const PolygonView& old = state.ref_body == 0 ? pi : pj;
-        const double eps_h =
-            hysteresis >= 0.0 ? hysteresis : hysteresis_rel * length_at(rb == 0 ? pi : pj, rk);
+        const double eps_h = hysteresis >= 0.0
+                                 ? hysteresis
+                                 : hysteresis_rel * length_at<Padded>(rb == 0 ? pi : pj, rk);
         if (state.ref_edge < old.n && s_old >= s_best - eps_h) {
             rb = state.ref_body;
             rk = state.ref_edge;
@@ -214,24 +342,34 @@ int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, do
     const PolygonView& I = rb == 0 ? pj : pi; // owner of the incident edge
     const bool ref_is_i = rb == 0;
     const int rk1 = next(rk, R.n);
-    const Vec2 n = normal_at(R, rk);
-    const Vec2 a = vertex_at(R, rk);
-    const double L = length_at(R, rk);
+    const Vec2 n = normal_at<Padded>(R, rk);
+    const Vec2 a = vertex_at<Padded>(R, rk);
+    const double L = length_at<Padded>(R, rk);
     const Vec2 t = perp(n); // (b - a) / L for a CCW polygon
 
     // 3. Incident edge: the most anti-parallel normal (ties: lower index).
-    int e = 0;
-    double dmin = dot(n, normal_at(I, 0));
-    for (int m = 1; m < I.n; ++m) {
-        const double d = dot(n, normal_at(I, m));
-        if (d < dmin) {
-            dmin = d;
-            e = m;
+    int e = -1;
+    if constexpr (Padded) { // the largest of -n.N_m over the padded block: padding gives -0
+        double d[soa_width];
+        for (int m = 0; m < soa_width; ++m)
+            d[m] = -(n.x * I.soa[2 * soa_width + m] + n.y * I.soa[3 * soa_width + m]);
+        e = first_largest(d);
+        if (e >= I.n) e = -1; // only when no real edge faces away (not a polygon): the loop
+    }
+    if (e < 0) {
+        e = 0;
+        double dmin = dot(n, normal_at<Padded>(I, 0));
+        for (int m = 1; m < I.n; ++m) {
+            const double d = dot(n, normal_at<Padded>(I, m));
+            if (d < dmin) {
+                dmin = d;
+                e = m;
+            }
         }
     }
     const int e1 = next(e, I.n);
-    const Vec2 p = vertex_at(I, e), q = vertex_at(I, e1);
-    const Vec2 ne = normal_at(I, e);
+    const Vec2 p = vertex_at<Padded>(I, e), q = vertex_at<Padded>(I, e1);
+    const Vec2 ne = normal_at<Padded>(I, e);
     const double sp = dot(t, p - a), sq = dot(t, q - a);
 
     // 4. Common segment [lo, hi] in the reference edge's coordinate s = t.(x - a).
@@ -270,12 +408,12 @@ int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, do
             const bool inside = low ? s_inc >= -eps_s : s_inc <= L + eps_s;
             if (inside) { // incident vertex on the reference edge: same in both modes
                 const int vk = low ? v_lo : v_hi;
-                const Vec2 v = vertex_at(I, vk);
+                const Vec2 v = vertex_at<Padded>(I, vk);
                 const double h = dot(n, a - v);
                 if (h > -alert) emit(v + (0.5 * h) * n, n, true, h, true, rk, vk, false);
             } else { // reference vertex a (s = 0) or b (s = L) against the incident edge
                 const int vk = low ? rk : rk1;
-                const Vec2 v = vertex_at(R, vk);
+                const Vec2 v = vertex_at<Padded>(R, vk);
                 if (mode == NormalMode::vertex_edge) {
                     const double h = dot(ne, p - v);
                     if (h > -alert) emit(v + (0.5 * h) * ne, ne, false, h, false, vk, e, false);
@@ -297,19 +435,29 @@ int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, do
         int deepest = 0;
         double hmax = -infinity;
         for (int w = 0; w < I.n; ++w) {
-            const double h = dot(n, a - vertex_at(I, w));
+            const double h = dot(n, a - vertex_at<Padded>(I, w));
             if (h > hmax) {
                 hmax = h;
                 deepest = w;
             }
         }
-        const Vec2 v = vertex_at(I, deepest);
+        const Vec2 v = vertex_at<Padded>(I, deepest);
         emit(v + (0.5 * hmax) * n, n, true, hmax, true, rk, deepest, true);
     }
 
     const ContactType type = positive >= 2 ? ContactType::edge_edge : ContactType::corner_edge;
-    for (int k = 0; k < count; ++k) out[k].type = type;
+    // All three slots that a pair can fill, unconditionally: a loop over the count costs more.
+    out[0].type = out[1].type = out[2].type = type;
     return count;
+}
+
+} // namespace
+
+int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, double alert,
+            NormalMode mode, ShadowPoint out[4], double hysteresis) {
+    return pi.soa != nullptr && pj.soa != nullptr
+               ? collide_pair<true>(pi, pj, state, alert, mode, out, hysteresis)
+               : collide_pair<false>(pi, pj, state, alert, mode, out, hysteresis);
 }
 
 void pad_soa(double* out, int n) {
@@ -322,6 +470,7 @@ void pad_soa(double* out, int n) {
         out[5 * soa_width + k] = 0.0;
     }
     for (int k = 6 * soa_width; k < soa_stride; ++k) out[k] = 0.0;
+    out[soa_clock] = std::numeric_limits<double>::quiet_NaN(); // no clock: never certified
 }
 
 void write_soa(const Vec2* vertex, const Vec2* normal, const double* length, int n, double* out) {
@@ -355,7 +504,8 @@ int collide_wall(const PolygonView& pi, Vec2 wall_point, Vec2 wall_normal, doubl
     int positive = 0;
     for (int k = 0; k < count; ++k) positive += out[k].h > 0.0 ? 1 : 0;
     const ContactType type = positive >= 2 ? ContactType::edge_edge : ContactType::corner_edge;
-    for (int k = 0; k < count; ++k) out[k].type = type;
+    // All three slots that a pair can fill, unconditionally: a loop over the count costs more.
+    out[0].type = out[1].type = out[2].type = type;
     return count;
 }
 

@@ -42,6 +42,7 @@
 #include "core/Vec2.h"
 
 #include <cstdint>
+#include <limits>
 
 namespace granula {
 
@@ -69,9 +70,23 @@ struct PolygonView {
 /// Width of the padded structure-of-arrays polygon (hexagons: no padding).
 inline constexpr int soa_width = 6;
 /// Doubles per padded polygon: x, y of the vertices, x, y of the edge normals, the edge offsets
-/// normal[k].vertex[k] and the edge lengths (each soa_width long), then padding to a multiple of
-/// 8 (a caller aligning blocks to 64 bytes keeps each on 5 cache lines).
-inline constexpr int soa_stride = (6 * soa_width + 7) / 8 * 8;
+/// normal[k].vertex[k] and the edge lengths (each soa_width long), then the motion clock
+/// (soa_clock), then padding to a multiple of 8 (a caller aligning blocks to 64 bytes keeps each
+/// on 5 cache lines).
+inline constexpr int soa_clock = 6 * soa_width;
+inline constexpr int soa_stride = (6 * soa_width + 1 + 7) / 8 * 8;
+
+/// Sets the motion clock of a padded block (after pad_soa, which leaves it NaN: no clock).
+/// The clock is a length that grows, step after step, by at least how far the polygon's
+/// separation from any neighbour can have changed: for a grain at x, angle theta, size s with
+/// bounding radius r (shape radius rho = r / s), over a step,
+///   |dx| + |dtheta| (r + 4 r_max + alert) + |ds| rho,
+/// r_max the largest bounding radius, provided every pair the grain is collided with is within
+/// its bounding circles plus alert at both ends of the step. A caller that provides clocks must
+/// reset a pair's ShadowState::expiry when that does not hold (a pair it skipped).
+inline void set_soa_clock(double* out, double clock) {
+    out[soa_clock] = clock;
+}
 
 /// Writes the padded structure of arrays of a polygon of n <= soa_width vertices to out
 /// (soa_stride doubles). Padding: copies of vertex 0 (a minimum over vertices is unchanged) and
@@ -104,6 +119,11 @@ struct ShadowState {
     std::int8_t ref_body = -1; ///< last reference edge: -1 none, 0 on i, 1 on j
     std::int16_t sep_edge = 0;
     std::int16_t ref_edge = 0;
+    /// Certified search (padded polygons with motion clocks, set_soa_clock): while the sum of
+    /// the two clocks is below expiry, no edge but these two (0-5 edges of i, 6-11 of j) can hold
+    /// the largest separation, so only they are evaluated; the answer is the full search's.
+    std::int8_t candidate[2] = {0, 0};
+    double expiry = -std::numeric_limits<double>::infinity();
 
     void reset() { *this = ShadowState{}; }
 };

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 
 namespace granula {
 
@@ -165,6 +166,51 @@ void PolygonShadowPair::size_buffers() {
     match_tol_.resize(n);
     rotation_.resize(n);
     soa_.resize(n);
+    // Motion clocks restart (positions may have been set between runs): no certificate of a
+    // narrow phase done before survives.
+    clock_.assign(n, 0.0);
+    clock_x_ = g.x;
+    clock_theta_ = g.theta;
+    clock_size_ = g.size;
+    clock_rmax_ = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+        clock_rmax_ = std::max(clock_rmax_, g.size[i] * shapes[g.shape[i]].bounding_radius);
+    for (ShadowState& st : state_) st.expiry = -std::numeric_limits<double>::infinity();
+}
+
+std::size_t PolygonShadowPair::certified_pairs() const {
+    const NeighborList& nl = sim_.neighbors;
+    std::size_t count = 0;
+    if (state_.size() != nl.pair_count() || clock_.size() != sim_.grains.count()) return 0;
+    for (std::size_t i = 0; i + 1 < nl.first.size(); ++i)
+        for (int p = nl.first[i]; p < nl.first[i + 1]; ++p)
+            count += clock_[i] + clock_[nl.partner[p]] < state_[p].expiry ? 1 : 0;
+    return count;
+}
+
+void PolygonShadowPair::advance_clocks() {
+    const Grains& g = sim_.grains;
+    const Shapes& shapes = sim_.shapes;
+    const std::size_t n = g.count();
+    double rmax = 0.0;
+    for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, bound_[i]);
+    // The farthest a vertex of a partner can be from an edge of the grain: both within their
+    // bounding circles plus alert (pairs beyond are skipped, and lose their certificate).
+    const double arm = 4.0 * std::max(rmax, clock_rmax_) + alert_;
+    clock_rmax_ = rmax;
+    for (std::size_t i = 0; i < n; ++i) {
+        const ShapeInfo& s = shapes[g.shape[i]];
+        if (s.count > soa_width) continue;
+        const double r = std::max(bound_[i], clock_size_[i] * s.bounding_radius);
+        const double moved = norm(g.x[i] - clock_x_[i]) +
+                             std::abs(g.theta[i] - clock_theta_[i]) * (r + arm) +
+                             std::abs(g.size[i] - clock_size_[i]) * s.bounding_radius;
+        clock_[i] += moved * (1.0 + 1e-12); // rounding of the bound itself
+        clock_x_[i] = g.x[i];
+        clock_theta_[i] = g.theta[i];
+        clock_size_[i] = g.size[i];
+        set_soa_clock(soa_[i].value, clock_[i]);
+    }
 }
 
 void PolygonShadowPair::refresh_polygons() {
@@ -251,7 +297,11 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                 __builtin_prefetch(&g.mass[j2]);
             }
             const double reach = bound_[i] + bound_[j] + alert_;
-            if (norm2(g.x[j] - g.x[i]) >= reach * reach) continue;
+            if (norm2(g.x[j] - g.x[i]) >= reach * reach) {
+                // The motion clocks bound separations of pairs within reach only.
+                state_[p].expiry = -std::numeric_limits<double>::infinity();
+                continue;
+            }
             const PolygonView pj = view(j);
             // Before the narrow phase, which does not need it: the division and the square root
             // then run while collide() does (after it they were a latency the point law waited
@@ -260,6 +310,7 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
             const double gn = damp * std::sqrt(meff);
             ShadowState& st = state_[p];
             const int ref_body = st.ref_body, ref_edge = st.ref_edge;
+
             const int count = collide(pi, pj, st, alert_, mode_, pts, hysteresis_);
             if (count == 0) continue;
             if (ref_body >= 0 && (st.ref_body != ref_body || st.ref_edge != ref_edge))
@@ -368,6 +419,7 @@ void PolygonShadowPair::compute() {
     const std::size_t n = sim_.grains.count();
     if (vertex_first_.size() != n + 1) size_buffers(); // grains added or removed mid-run
     refresh_polygons();
+    if (certify_) advance_clocks(); // else the blocks keep pad_soa's NaN clock: never certified
     // The run's setup recomputes the forces of a step already integrated: the springs keep their
     // elongation (LAMMPS's shearupdate = 0 in setup), so that splitting a run changes nothing.
     const bool setup = setup_pending_ && sim_.step == init_step_;

@@ -56,6 +56,12 @@ public:
     // Counters since the pair style was created (diagnostics and tests).
     long long springs_created() const { return springs_created_; } ///< points that began at xi = 0
     long long reference_switches() const { return reference_switches_; }
+    /// Neighbour pairs whose next narrow phase runs on a certificate (two edges evaluated
+    /// instead of all, ShadowState::expiry).
+    std::size_t certified_pairs() const;
+    /// Off: the full search at every step (no motion clocks). The answers are the same bit for
+    /// bit either way; this exists to check that they are.
+    void use_certificates(bool on) { certify_ = on; }
     long long deep_contacts() const { return deep_contacts_; } ///< fallback or h > 0.05 R
 
 private:
@@ -63,6 +69,7 @@ private:
     template <bool Friction, bool Record> void compute_walls(double spring_dt);
     void size_buffers();
     void refresh_polygons();
+    void advance_clocks(); ///< the narrow phase's motion clocks (set_soa_clock), after refresh
     PolygonView view(int i) const; ///< grain i as the narrow phase sees it (after the refresh)
     void restore_saved_state();
 
@@ -99,6 +106,12 @@ private:
         double value[soa_stride];
     };
     std::vector<SoaBlock> soa_;
+    // Motion clock per grain (set_soa_clock) and the state it was last advanced from.
+    std::vector<double> clock_;
+    std::vector<Vec2> clock_x_;
+    std::vector<double> clock_theta_, clock_size_;
+    double clock_rmax_ = 0.0;
+    bool certify_ = true;
 
     // Restart: springs and states keyed by grain tags, turned back into slots at the next compute
     // (the neighbour list of the restarted run need not be the one that was saved).

@@ -10,8 +10,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -229,4 +231,102 @@ TEST(ShadowPruning, PaddedAgainstUnpaddedReturnsTheBruteForceAnswerBitForBit) {
         }
     }
     EXPECT_GT(in_contact, compared / 10);
+}
+
+// The certified search (ShadowState::expiry, set_soa_clock): with motion clocks that follow the
+// contract of set_soa_clock, a pair whose clocks advanced by less than half the gap between its
+// largest and third largest separation evaluates two edges only, and must still return the full
+// search's answer bit for bit. Walks at several speeds, so that certificates are both used and
+// expire; and a clock that does not advance must be caught (the certified path really runs).
+namespace {
+
+struct ClockedWalk {
+    long long compared = 0, in_contact = 0, certified = 0, mismatches = 0;
+};
+
+ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    ClockedWalk out;
+    for (int walk = 0; walk < walks; ++walk) {
+        Body a = polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
+        Body b = polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
+        const NormalMode mode = walk % 2 ? NormalMode::common : NormalMode::vertex_edge;
+        const double alert = walk % 3 == 0 ? 0.01 : 0.0;
+        const Vec2 origin = walk % 5 == 0 ? Vec2{1e4, -3e3} : Vec2{0.3, 0.2};
+        double ra = 0.0, rb = 0.0;
+        for (Vec2 p : a.local) ra = std::max(ra, norm(p));
+        for (Vec2 p : b.local) rb = std::max(rb, norm(p));
+        // Slow walks (quasi-static contacts: certificates last) and fast ones (they expire).
+        const double speed = walk % 4 == 0 ? 1.0 : walk % 4 == 1 ? 0.1 : 0.01;
+        double ta = 2 * pi * u(rng), tb = 2 * pi * u(rng);
+        const double wa = speed * 0.02 * (u(rng) - 0.5), wb = speed * 0.02 * (u(rng) - 0.5);
+        const double dir = 2 * pi * u(rng);
+        const double start = speed < 1.0 ? (0.9 + 0.3 * u(rng)) * (ra + rb) : 4.0 * u(rng) + 2.0;
+        Vec2 rel{start * std::cos(dir), start * std::sin(dir)};
+        const Vec2 vel = -speed * (0.004 + 0.004 * u(rng)) * rel;
+        ShadowState brute_state, clocked_state;
+        double clock_a = 0.0, clock_b = 0.0;
+        Vec2 last_a = origin, last_b = origin + rel;
+        double last_ta = ta, last_tb = tb;
+        const double arm = 4.0 * std::max(ra, rb) + alert;
+        const int steps = speed < 1.0 ? 1500 : 400;
+        for (int step = 0; step < steps; ++step) {
+            a.place(origin, ta);
+            b.place(origin + rel, tb);
+            if (honest_clock) { // set_soa_clock's contract
+                clock_a += norm(a.c - last_a) + std::abs(ta - last_ta) * (ra + arm);
+                clock_b += norm(b.c - last_b) + std::abs(tb - last_tb) * (rb + arm);
+            }
+            last_a = a.c;
+            last_b = b.c;
+            last_ta = ta;
+            last_tb = tb;
+            set_soa_clock(a.soa.data(), clock_a);
+            set_soa_clock(b.soa.data(), clock_b);
+            if (norm(rel) >= ra + rb + alert) // beyond reach: the caller drops the certificate
+                clocked_state.expiry = -std::numeric_limits<double>::infinity();
+            out.certified += clock_a + clock_b < clocked_state.expiry ? 1 : 0;
+            ShadowPoint p[4], q[4];
+            const int n = collide(a.brute(), b.brute(), brute_state, alert, mode, p);
+            const int m = collide(a.padded(), b.padded(), clocked_state, alert, mode, q);
+            bool same = n == m && brute_state.sep_body == clocked_state.sep_body &&
+                        brute_state.sep_edge == clocked_state.sep_edge &&
+                        brute_state.ref_body == clocked_state.ref_body &&
+                        brute_state.ref_edge == clocked_state.ref_edge;
+            for (int k = 0; same && k < n; ++k) same = same_point(p[k], q[k]);
+            if (!same) {
+                if (honest_clock)
+                    ADD_FAILURE() << "walk " << walk << " step " << step << ": " << n << " vs " << m
+                                  << " points";
+                ++out.mismatches;
+                clocked_state = brute_state; // go on from the right state
+                clocked_state.expiry = -std::numeric_limits<double>::infinity();
+                if (honest_clock) return out;
+            }
+            ++out.compared;
+            out.in_contact += n > 0 ? 1 : 0;
+            ta += wa;
+            tb += wb;
+            rel += vel;
+        }
+    }
+    return out;
+}
+
+} // namespace
+
+TEST(ShadowPruning, CertifiedSearchReturnsTheFullSearchAnswerBitForBit) {
+    const ClockedWalk w = walk_with_clocks(20261218, 400, true);
+    EXPECT_EQ(w.mismatches, 0);
+    EXPECT_GT(w.in_contact, w.compared / 5);
+    // The certificate must be what most contact steps of the slow walks run on.
+    EXPECT_GT(w.certified, w.in_contact / 3);
+}
+
+TEST(ShadowPruning, AClockThatDoesNotAdvanceIsCaught) {
+    // Clocks stuck at zero certify forever: the two old candidates go on being evaluated while
+    // the polygons turn, and the answer must then differ from the full search somewhere.
+    const ClockedWalk w = walk_with_clocks(20261218, 400, false);
+    EXPECT_GT(w.mismatches, 0);
 }

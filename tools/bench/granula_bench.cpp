@@ -14,10 +14,13 @@
 // CPU time is what to compare on a shared machine (other processes do not inflate it). Walls
 // replace the periodic sides: they sit just outside the packing, fixed.
 #include "api/Style.h"
+#include "geometry/ShadowOverlap.h"
 #include "grains/Random.h"
+#include "grains/Shapes.h"
 #include "input/Interpreter.h"
 #include "output/Output.h"
 #include "run/Simulation.h"
+#include "styles/pair/polygon_shadow.h"
 
 #include <algorithm>
 #include <chrono>
@@ -303,6 +306,9 @@ int main(int argc, char** argv) try {
                                  sim.contacts.points.size(), sim.neighbors.builds);
     }
     if (kind == "hex") {
+        if (const auto* poly = dynamic_cast<const PolygonShadowPair*>(sim.pair.get()))
+            std::cout << fmt::format("narrow phase: {} of {} neighbour pairs certified\n",
+                                     poly->certified_pairs(), sim.neighbors.pair_count());
         const ContactCount c = count_contacts(sim);
         std::cout << fmt::format("contacts: {} grain-grain points in {} pairs ({} edge-edge), {} "
                                  "wall points, z = {:.3f}; {} neighbour pairs\n",

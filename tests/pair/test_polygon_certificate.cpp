@@ -1,0 +1,70 @@
+// The narrow phase's certificates in pair_style polygon/shadow (ShadowState::expiry, motion
+// clocks advanced per grain each step): a pile of study hexagons falling into a box, through
+// impacts, sliding, neighbour rebuilds, pairs leaving and entering reach, and wall contacts,
+// must follow exactly the same trajectory with and without certificates, while most contacting
+// pairs do run on one.
+#include "styles/pair/polygon_shadow.h"
+#include "support/Scene.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <memory>
+#include <random>
+
+using namespace granula;
+
+namespace {
+
+struct Pile : test::Scene {
+    explicit Pile(bool certify) {
+        pair_style("polygon/shadow");
+        pair("kn 1e5 mu 0.5 damping 0.3");
+        box(-6, 6, 0, 40);
+        const int shape = hexagon_shape(0.3);
+        std::mt19937_64 rng(20261215);
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        for (int row = 0; row < 8; ++row)
+            for (int col = 0; col < 5; ++col)
+                grain(shape, {-4.4 + 2.2 * col + 0.3 * u(rng), 1.2 + 2.3 * row}, 0.8 + 0.2 * u(rng),
+                      6.3 * u(rng), 1.0, {8.0 * (u(rng) - 0.5), -4.0 * u(rng)},
+                      20.0 * (u(rng) - 0.5));
+        integrator("verlet");
+        gravity(1.0, 0.0, -1.0);
+        dt(2e-4);
+        poly().use_certificates(certify);
+    }
+    PolygonShadowPair& poly() { return dynamic_cast<PolygonShadowPair&>(*sim.pair); }
+};
+
+} // namespace
+
+TEST(PolygonShadowCertificate, TrajectoryIsTheFullSearchOneBitForBit) {
+    Pile with(true), without(false);
+    with.setup();
+    without.setup();
+    std::size_t most_certified = 0, contacts_then = 0;
+    for (int block = 0; block < 40; ++block) {
+        with.step(500);
+        without.step(500);
+        if (with.poly().certified_pairs() > most_certified) {
+            most_certified = with.poly().certified_pairs();
+            contacts_then = with.poly().spring_count();
+        }
+        EXPECT_EQ(without.poly().certified_pairs(), 0u);
+    }
+    const Grains &a = with.sim.grains, &b = without.sim.grains;
+    ASSERT_EQ(a.count(), b.count());
+    for (std::size_t i = 0; i < a.count(); ++i) {
+        EXPECT_EQ(std::memcmp(&a.x[i], &b.x[i], sizeof(Vec2)), 0) << "grain " << i;
+        EXPECT_EQ(std::memcmp(&a.theta[i], &b.theta[i], sizeof(double)), 0) << "grain " << i;
+        EXPECT_EQ(std::memcmp(&a.omega[i], &b.omega[i], sizeof(double)), 0) << "grain " << i;
+    }
+    EXPECT_GT(with.sim.neighbors.builds, 5); // the pile did move and rebuild
+    // The settled pile: the contacting pairs run on certificates (springs count points; a pair
+    // has one or two).
+    EXPECT_GT(most_certified, contacts_then / 3);
+    EXPECT_GT(most_certified, 20u);
+    RecordProperty("certified_pairs", static_cast<int>(most_certified));
+    RecordProperty("points_then", static_cast<int>(contacts_then));
+}
