@@ -166,32 +166,25 @@ inline Axis pick_axis(const double s[soa_width], double alert) {
     return {s[k], k};
 }
 
-/// separation() of edge ka of a against b and of edge kc of c against d, in the two lanes of one
-/// register: the same products, sums and minimum as the scalar code, so the same values.
-inline void separation_pair_soa(const double* a, int ka, const double* b, const double* c, int kc,
-                                const double* d, double& s_ab, double& s_cd) {
+/// separation() of edge k of a against b (both padded), vectorised across b's vertices: the
+/// same products and sums, and their minimum (the least value whatever the order; only the sign
+/// of a zero minimum could differ, which no comparison sees).
+inline double separation_across(const double* a, int k, const double* b) {
 #if defined(__SSE2__)
-    const __m128d nx = _mm_set_pd(c[2 * soa_width + kc], a[2 * soa_width + ka]);
-    const __m128d ny = _mm_set_pd(c[3 * soa_width + kc], a[3 * soa_width + ka]);
-    __m128d m = _mm_add_pd(_mm_mul_pd(nx, _mm_set_pd(d[0], b[0])),
-                           _mm_mul_pd(ny, _mm_set_pd(d[soa_width], b[soa_width])));
-    for (int w = 1; w < soa_width; ++w) {
-        const __m128d x = _mm_set_pd(d[w], b[w]);
-        const __m128d y = _mm_set_pd(d[soa_width + w], b[soa_width + w]);
-        m = _mm_min_pd(_mm_add_pd(_mm_mul_pd(nx, x), _mm_mul_pd(ny, y)), m);
-    }
-    m = _mm_sub_pd(m, _mm_set_pd(c[4 * soa_width + kc], a[4 * soa_width + ka]));
-    s_ab = _mm_cvtsd_f64(m);
-    s_cd = _mm_cvtsd_f64(_mm_unpackhi_pd(m, m));
-#else
-    const auto one = [](const double* p, int k, const double* q) {
-        const double nx = p[2 * soa_width + k], ny = p[3 * soa_width + k];
-        double m = nx * q[0] + ny * q[soa_width];
-        for (int w = 1; w < soa_width; ++w) m = std::min(m, nx * q[w] + ny * q[soa_width + w]);
-        return m - p[4 * soa_width + k];
+    static_assert(soa_width == 6);
+    const __m128d nx = _mm_set1_pd(a[2 * soa_width + k]), ny = _mm_set1_pd(a[3 * soa_width + k]);
+    const auto along = [&](int w) {
+        return _mm_add_pd(_mm_mul_pd(nx, _mm_loadu_pd(b + w)),
+                          _mm_mul_pd(ny, _mm_loadu_pd(b + soa_width + w)));
     };
-    s_ab = one(a, ka, b);
-    s_cd = one(c, kc, d);
+    __m128d m = _mm_min_pd(_mm_min_pd(along(0), along(2)), along(4));
+    m = _mm_min_sd(m, _mm_unpackhi_pd(m, m));
+    return _mm_cvtsd_f64(m) - a[4 * soa_width + k];
+#else
+    const double nx = a[2 * soa_width + k], ny = a[3 * soa_width + k];
+    double m = nx * b[0] + ny * b[soa_width];
+    for (int w = 1; w < soa_width; ++w) m = std::min(m, nx * b[w] + ny * b[soa_width + w]);
+    return m - a[4 * soa_width + k];
 #endif
 }
 
@@ -234,8 +227,9 @@ namespace {
 /// that is read) or any others: one body, compiled twice, so that the padded pairs of the hot
 /// loop test nothing about their layout.
 template <bool Padded>
-int collide_pair(const PolygonView& pi, const PolygonView& pj, ShadowState& state, double alert,
-                 NormalMode mode, ShadowPoint out[4], double hysteresis) {
+[[gnu::always_inline]] inline int collide_pair(const PolygonView& pi, const PolygonView& pj,
+                                               ShadowState& state, double alert, NormalMode mode,
+                                               ShadowPoint out[4], double hysteresis) {
     // 0. Temporal coherence: still separated along last step's axis?
     if (state.sep_body >= 0) {
         const PolygonView& a = state.sep_body == 0 ? pi : pj;
@@ -256,20 +250,18 @@ int collide_pair(const PolygonView& pi, const PolygonView& pj, ShadowState& stat
             // Only the two candidates can hold the largest separation (ShadowState::expiry):
             // their exact values decide as the full search would.
             const int c0 = state.candidate[0], c1 = state.candidate[1];
-            double v0 = 0.0, v1 = 0.0;
-            separation_pair_soa(c0 < soa_width ? pi.soa : pj.soa, c0 % soa_width,
-                                c0 < soa_width ? pj.soa : pi.soa, c1 < soa_width ? pi.soa : pj.soa,
-                                c1 % soa_width, c1 < soa_width ? pj.soa : pi.soa, v0, v1);
+            const double v0 = c0 < soa_width ? separation_across(pi.soa, c0, pj.soa)
+                                             : separation_across(pj.soa, c0 - soa_width, pi.soa);
+            const double v1 = c1 < soa_width ? separation_across(pi.soa, c1, pj.soa)
+                                             : separation_across(pj.soa, c1 - soa_width, pi.soa);
             certified = !(v0 > alert) && !(v1 > alert); // else the full search's first axis
-            // Each side's largest among the candidates, the lower index first on equals; a
-            // side without a candidate has none above the other side's.
-            ai = Axis{};
-            aj = Axis{};
-            const auto consider = [](Axis& a, double v, int k) {
-                if (v > a.s || (v == a.s && k < a.edge)) a = {v, k};
-            };
-            consider(c0 < soa_width ? ai : aj, v0, c0 % soa_width);
-            consider(c1 < soa_width ? ai : aj, v1, c1 % soa_width);
+            // The larger (the lower index of the 12 on equals: i's edges first, as the full
+            // search); the other side gets none, which is below it, as every skipped edge is.
+            const bool second = v1 > v0 || (v1 == v0 && c1 < c0);
+            const int cb = second ? c1 : c0;
+            const double vb = second ? v1 : v0;
+            ai = cb < soa_width ? Axis{vb, cb} : Axis{};
+            aj = cb < soa_width ? Axis{} : Axis{vb, cb - soa_width};
             const int watch = watch_i >= 0 ? watch_i : watch_j >= 0 ? soa_width + watch_j : -1;
             if (watch >= 0)
                 s_old = watch == c0    ? v0

@@ -37,6 +37,12 @@
 // a time with SSE2 and without branches, and the pair reads only the two blocks: on the packed
 // hexagon scene that is cheaper than the pruned loop, whose cost is mispredicted branches and
 // cache misses on five arrays per polygon, not arithmetic.
+// Certificates (padded blocks with motion clocks, set_soa_clock): a full search also records the
+// two largest separations' edges and the gap to the third; each separation changes by at most
+// the grains' motion, which their clocks add up, so until the clocks have advanced by half that
+// gap only the two candidates can hold the largest separation, and the search evaluates them
+// alone (12 dot products). The answer is the full search's, bit for bit: the skipped edges are
+// provably below both. In a dense packing nearly every contacting pair runs on one.
 // Measured figures: doc/validation/benchmark.md (polygons).
 #include "contact/ContactTable.h"
 #include "core/Vec2.h"

@@ -28,6 +28,10 @@
 //
 // Broad phase: the shared Verlet list over bounding circles centred on the centroids; rotation
 // never moves such a circle, so the list's displacement criterion is exact for rotating polygons.
+// Narrow phase: each grain of <= 6 vertices carries a motion clock (advance_clocks: how far any
+// of its separations can have moved since the run began), so that a pair's search can reuse its
+// certificate (ShadowState::expiry) and evaluate two edges instead of twelve, with the same
+// answer; a pair that leaves reach drops its certificate (the clock's bound assumes reach).
 #include "api/Style.h"
 #include "contact/ContactHistory.h"
 #include "contact/PairCoefficients.h"
