@@ -24,18 +24,17 @@ inline Vec2 to_body(Vec2 x, Vec2 c, Vec2 rot) {
 /// Finds the previous spring of each penetrating point: exact feature pair first, then the
 /// nearest unclaimed old spring within tol (ids change when edges slide past each other or
 /// corners are exactly aligned; the point itself moved by O(h)). Returns the springs created.
-inline int match_springs(std::span<const Spring> old, const ShadowPoint* pts, int count,
+inline int match_springs(const Spring* old, int nold, const ShadowPoint* pts, int count,
                          const Vec2* body, double tol, double* xi) {
-    std::uint64_t claimed = 0;
-    const std::size_t nold = std::min<std::size_t>(old.size(), 64);
+    unsigned claimed = 0;
     bool matched[4] = {false, false, false, false};
     for (int k = 0; k < count; ++k) {
         xi[k] = 0.0;
         if (!(pts[k].h > 0.0)) continue;
-        for (std::size_t m = 0; m < nold; ++m)
+        for (int m = 0; m < nold; ++m)
             if (!(claimed >> m & 1u) && old[m].feature == pts[k].id) {
                 xi[k] = old[m].xi;
-                claimed |= std::uint64_t{1} << m;
+                claimed |= 1u << m;
                 matched[k] = true;
                 break;
             }
@@ -44,8 +43,8 @@ inline int match_springs(std::span<const Spring> old, const ShadowPoint* pts, in
     for (int k = 0; k < count; ++k) {
         if (matched[k] || !(pts[k].h > 0.0)) continue;
         double best = tol * tol;
-        std::size_t pick = nold;
-        for (std::size_t m = 0; m < nold; ++m) {
+        int pick = nold;
+        for (int m = 0; m < nold; ++m) {
             if (claimed >> m & 1u) continue;
             const double d2 = norm2(old[m].body_point - body[k]);
             if (d2 < best) {
@@ -55,12 +54,32 @@ inline int match_springs(std::span<const Spring> old, const ShadowPoint* pts, in
         }
         if (pick < nold) {
             xi[k] = old[pick].xi;
-            claimed |= std::uint64_t{1} << pick;
+            claimed |= 1u << pick;
         } else {
             ++created;
         }
     }
     return created;
+}
+
+/// match_springs' answer when it is the common one: the penetrating points carry, in order, the
+/// features of the pair's inline springs of last step (which is what the search finds first, as
+/// it takes the first unclaimed spring of a feature). False (xi untouched) otherwise.
+inline bool match_in_order(const PolygonPairHistory::Record& r, const ShadowPoint* pts, int count,
+                           double* xi) {
+    if (r.springs > PolygonPairHistory::inline_springs) return false;
+    int rank = 0;
+    for (int k = 0; k < count; ++k) {
+        if (!(pts[k].h > 0.0)) continue;
+        if (rank >= r.springs || r.feature[rank] != pts[k].id) return false;
+        ++rank;
+    }
+    rank = 0;
+    for (int k = 0; k < count; ++k) {
+        xi[k] = 0.0;
+        if (pts[k].h > 0.0) xi[k] = r.xi[rank++];
+    }
+    return true;
 }
 
 void write_spring(BinaryWriter& w, int tag_i, int tag_j, const Spring& s) {
@@ -124,7 +143,6 @@ void PolygonShadowPair::coeff(const Args& args) {
 void PolygonShadowPair::reset_history() {
     history_.clear();
     wall_history_.clear();
-    state_.clear();
     builds_seen_ = -1;
     restore_pending_ = false;
     saved_springs_.clear();
@@ -250,30 +268,49 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                 __builtin_prefetch(&g.torque[j2], 1);
                 __builtin_prefetch(&g.mass[j2]);
             }
+            PolygonPairHistory::Record& rec = history_[static_cast<std::size_t>(p)];
+            // A pair that returns without writing springs loses last step's (they are in place).
+            auto no_springs = [&rec] {
+                if constexpr (Friction) PolygonPairHistory::clear_springs(rec);
+            };
             const double reach = bound_[i] + bound_[j] + alert_;
-            if (norm2(g.x[j] - g.x[i]) >= reach * reach) continue;
+            if (norm2(g.x[j] - g.x[i]) >= reach * reach) {
+                no_springs();
+                continue;
+            }
             const PolygonView pj = view(j);
             // Before the narrow phase, which does not need it: the division and the square root
             // then run while collide() does (after it they were a latency the point law waited
             // for); wasted only on the pairs that turn out not to touch.
             const double meff = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
             const double gn = damp * std::sqrt(meff);
-            ShadowState& st = state_[p];
+            ShadowState& st = rec.shadow;
             const int ref_body = st.ref_body, ref_edge = st.ref_edge;
             const int count = collide(pi, pj, st, alert_, mode_, pts, hysteresis_);
-            if (count == 0) continue;
+            if (count == 0) {
+                no_springs();
+                continue;
+            }
             if (ref_body >= 0 && (st.ref_body != ref_body || st.ref_edge != ref_edge))
                 ++reference_switches_;
             int active = 0;
             for (int k = 0; k < count; ++k) active += pts[k].h > 0.0 ? 1 : 0;
-            if (active == 0) continue;
+            if (active == 0) {
+                no_springs();
+                continue;
+            }
 
             const double rmin = std::min(bound_[i], bound_[j]);
             if constexpr (Friction) {
                 point_law.mu = pair_friction(g, i, j, law.mu, mu_override_);
                 for (int k = 0; k < count; ++k) body[k] = to_body(pts[k].x, g.x[i], rotation_[i]);
-                springs_created_ += match_springs(history_.previous(p), pts, count, body,
-                                                  std::min(match_tol_[i], match_tol_[j]), xi);
+                if (!match_in_order(rec, pts, count, xi)) {
+                    Spring old[PolygonPairHistory::max_springs];
+                    const int nold = history_.previous(static_cast<std::size_t>(p), old);
+                    springs_created_ += match_springs(old, nold, pts, count, body,
+                                                      std::min(match_tol_[i], match_tol_[j]), xi);
+                }
+                PolygonPairHistory::clear_springs(rec);
             }
             for (int k = 0; k < count; ++k) {
                 const ShadowPoint& q = pts[k];
@@ -282,7 +319,8 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                                   (g.v[i] + cross(g.omega[i], q.x - g.x[i]));
                 const ContactForce cf =
                     contact_force(point_law, q.h, q.n, vrel, gn, xi[k], spring_dt, Friction);
-                if constexpr (Friction) history_.store(p, Spring{q.id, xi[k], body[k]});
+                if constexpr (Friction)
+                    history_.append(static_cast<std::size_t>(p), rec, Spring{q.id, xi[k], body[k]});
                 apply_pair_force(g, i, j, q.x, cf.fn * q.n + cf.ft * perp(q.n));
                 max_overlap = std::max(max_overlap, q.h / rmin);
                 if (q.fallback || q.h > 0.05 * rmin) ++deep_contacts_;
@@ -380,21 +418,14 @@ void PolygonShadowPair::compute() {
     const std::size_t pairs = nl.pair_count();
     if (nl.builds != builds_seen_) {
         // Carry each pair's reference edge (hysteresis) and springs into the new list.
-        state_scratch_.assign(pairs, ShadowState{});
-        for (std::size_t s = 0; s < pairs && s < nl.previous_index.size(); ++s) {
-            const int old = nl.previous_index[s];
-            if (old >= 0 && static_cast<std::size_t>(old) < state_.size())
-                state_scratch_[s] = state_[old];
-        }
-        state_.swap(state_scratch_);
-        if (grain_friction) history_.remap_current(nl.previous_index);
+        history_.remap(nl.previous_index);
         builds_seen_ = nl.builds;
     }
-    if (state_.size() != pairs) state_.assign(pairs, ShadowState{});
+    history_.resize(pairs);
     if (grain_friction)
-        history_.begin_step(pairs);
-    else
-        history_.clear();
+        history_.begin_step();
+    else if (history_.size() > 0)
+        history_.drop_springs();
     if (wall_friction)
         wall_history_.begin_step(4 * n);
     else
@@ -450,16 +481,16 @@ void PolygonShadowPair::write_state(BinaryWriter& w) const {
     // the list the restarted run builds.
     const int n = static_cast<int>(g.count());
     const bool list_matches = builds_seen_ == nl.builds && vertex_first_.size() == g.count() + 1;
-    const auto& begin = history_.current_begin();
-    const auto& count = history_.current_count();
-    const auto& cur = history_.current();
-    const bool springs_ok = list_matches && begin.size() == nl.pair_count();
-    w.value(static_cast<std::uint64_t>(springs_ok ? cur.size() : 0));
-    if (springs_ok)
+    const bool springs_ok = list_matches && history_.pairs() == nl.pair_count();
+    w.value(static_cast<std::uint64_t>(springs_ok ? history_.size() : 0));
+    if (springs_ok && history_.size() > 0)
         for (int i = 0; i < n; ++i)
-            for (int p = nl.first[i]; p < nl.first[i + 1]; ++p)
-                for (std::uint32_t k = begin[p]; k < begin[p] + count[p]; ++k)
-                    write_spring(w, g.tag[i], g.tag[nl.partner[p]], cur[k]);
+            for (int p = nl.first[i]; p < nl.first[i + 1]; ++p) {
+                Spring springs[PolygonPairHistory::max_springs];
+                const int count = history_.current(static_cast<std::size_t>(p), springs);
+                for (int k = 0; k < count; ++k)
+                    write_spring(w, g.tag[i], g.tag[nl.partner[p]], springs[k]);
+            }
     const auto& wbegin = wall_history_.current_begin();
     const auto& wcount = wall_history_.current_count();
     const auto& wcur = wall_history_.current();
@@ -469,15 +500,18 @@ void PolygonShadowPair::write_state(BinaryWriter& w) const {
         for (std::size_t slot = 0; slot < wbegin.size(); ++slot)
             for (std::uint32_t k = wbegin[slot]; k < wbegin[slot] + wcount[slot]; ++k)
                 write_spring(w, g.tag[slot / 4], -1 - static_cast<int>(slot % 4), wcur[k]);
-    const bool states_ok = list_matches && state_.size() == nl.pair_count();
+    const bool states_ok = list_matches && history_.pairs() == nl.pair_count();
     std::uint64_t states = 0;
     if (states_ok)
-        for (const ShadowState& s : state_) states += (s.ref_body >= 0 || s.sep_body >= 0) ? 1 : 0;
+        for (std::size_t p = 0; p < history_.pairs(); ++p) {
+            const ShadowState& s = history_[p].shadow;
+            states += (s.ref_body >= 0 || s.sep_body >= 0) ? 1 : 0;
+        }
     w.value(states);
     if (states > 0)
         for (int i = 0; i < n; ++i)
             for (int p = nl.first[i]; p < nl.first[i + 1]; ++p) {
-                const ShadowState& s = state_[p];
+                const ShadowState& s = history_[static_cast<std::size_t>(p)].shadow;
                 if (s.ref_body >= 0 || s.sep_body >= 0)
                     write_shadow_state(w, g.tag[i], g.tag[nl.partner[p]], s);
             }
@@ -516,7 +550,6 @@ void PolygonShadowPair::read_state(BinaryReader& r) {
     }
     history_.clear();
     wall_history_.clear();
-    state_.clear();
     restore_pending_ = true;
 }
 
@@ -564,24 +597,27 @@ void PolygonShadowPair::restore_saved_state() {
         const long long slot = slot_of(i, j);
         if (slot >= 0) grain.emplace_back(static_cast<std::size_t>(slot), s);
     }
-    auto install = [](ContactHistory& h, std::vector<std::pair<std::size_t, Spring>>& list,
-                      std::size_t slots) {
+    auto by_slot = [](std::vector<std::pair<std::size_t, Spring>>& list) {
         std::stable_sort(list.begin(), list.end(),
                          [](const auto& a, const auto& b) { return a.first < b.first; });
-        std::vector<Spring> springs;
-        std::vector<std::uint32_t> begin(slots, 0), count(slots, 0);
-        for (const auto& [slot, s] : list) {
-            if (slot >= slots) continue;
-            if (count[slot] == 0) begin[slot] = static_cast<std::uint32_t>(springs.size());
-            springs.push_back(s);
-            ++count[slot];
-        }
-        h.set_current(std::move(springs), std::move(begin), std::move(count));
     };
-    install(history_, grain, pairs);
-    install(wall_history_, wall, 4 * n);
+    by_slot(grain);
+    by_slot(wall);
+    history_.clear();
+    history_.resize(pairs);
+    for (const auto& [slot, s] : grain)
+        if (slot < pairs && history_[slot].springs < PolygonPairHistory::max_springs)
+            history_.append(slot, history_[slot], s);
+    std::vector<Spring> springs;
+    std::vector<std::uint32_t> begin(4 * n, 0), count(4 * n, 0);
+    for (const auto& [slot, s] : wall) {
+        if (slot >= 4 * n) continue;
+        if (count[slot] == 0) begin[slot] = static_cast<std::uint32_t>(springs.size());
+        springs.push_back(s);
+        ++count[slot];
+    }
+    wall_history_.set_current(std::move(springs), std::move(begin), std::move(count));
 
-    state_.assign(pairs, ShadowState{});
     for (const SavedState& saved : saved_states_) {
         int i = row_of(saved.tag_i), j = row_of(saved.tag_j);
         if (i < 0 || j < 0 || i == j) continue;
@@ -592,7 +628,7 @@ void PolygonShadowPair::restore_saved_state() {
             if (s.ref_body >= 0) s.ref_body = static_cast<std::int8_t>(1 - s.ref_body);
         }
         const long long slot = slot_of(i, j);
-        if (slot >= 0) state_[static_cast<std::size_t>(slot)] = s;
+        if (slot >= 0) history_[static_cast<std::size_t>(slot)].shadow = s;
     }
     builds_seen_ = nl.builds;
     restore_pending_ = false;

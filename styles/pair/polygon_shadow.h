@@ -32,6 +32,7 @@
 #include "contact/ContactHistory.h"
 #include "contact/PairCoefficients.h"
 #include "geometry/ShadowOverlap.h"
+#include "styles/pair/polygon_pair_history.h"
 
 #include <vector>
 
@@ -71,10 +72,8 @@ private:
     double alert_ = 0.0;
     double hysteresis_ = -1.0; ///< < 0: the geometry's default (1e-6 x reference edge length)
 
-    ContactHistory history_;         ///< grain-grain springs, one slot per neighbour pair
-    ContactHistory wall_history_;    ///< grain-wall springs, slot = 4 * grain + side
-    std::vector<ShadowState> state_; ///< per neighbour pair: cached axis and reference edge
-    std::vector<ShadowState> state_scratch_;
+    PolygonPairHistory history_;  ///< per neighbour pair: narrow-phase state and springs
+    ContactHistory wall_history_; ///< grain-wall springs, slot = 4 * grain + side
     long long builds_seen_ = -1;
     long long init_step_ = -1;
     bool setup_pending_ = false;
