@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fmt/format.h>
 
 namespace granula {
@@ -241,7 +242,6 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
     Grains& g = sim_.grains;
     const NeighborList& nl = sim_.neighbors;
     const ContactLaw& law = coeff_.grain;
-    const double damp = 2.0 * law.zeta * std::sqrt(law.kn);
     const int n = static_cast<int>(g.count());
     auto& table = sim_.contacts.points;
     double max_overlap = max_overlap_;
@@ -250,11 +250,58 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
     Vec2 body[4];
     double xi[4] = {0.0, 0.0, 0.0, 0.0};
 
-    for (int i = 0; i < n; ++i) {
+    // The points of pair p (i, j) that collide() wrote to pts; Points > 0 is their count.
+    int i = 0, j = 0, p = 0;
+    double gn = 0.0;
+    PolygonPairHistory::Record* rec = nullptr;
+    auto pair_points = [&]<int Points>(int count) {
+        if constexpr (Points > 0) count = Points;
+        int active = 0;
+        for (int k = 0; k < count; ++k) active += pts[k].h > 0.0 ? 1 : 0;
+        if (active == 0) {
+            if constexpr (Friction) PolygonPairHistory::clear_springs(*rec);
+            return;
+        }
+        const double rmin = std::min(bound_[i], bound_[j]);
+        if constexpr (Friction) {
+            point_law.mu = pair_friction(g, i, j, law.mu, mu_override_);
+            for (int k = 0; k < count; ++k) body[k] = to_body(pts[k].x, g.x[i], rotation_[i]);
+            if (!match_in_order(*rec, pts, count, xi)) {
+                Spring old[PolygonPairHistory::max_springs];
+                const int nold = history_.previous(static_cast<std::size_t>(p), old);
+                springs_created_ += match_springs(old, nold, pts, count, body,
+                                                  std::min(match_tol_[i], match_tol_[j]), xi);
+            }
+            PolygonPairHistory::clear_springs(*rec);
+        }
+        for (int k = 0; k < count; ++k) {
+            const ShadowPoint& q = pts[k];
+            if (!(q.h > 0.0)) continue;
+            const Vec2 vrel = (g.v[j] + cross(g.omega[j], q.x - g.x[j])) -
+                              (g.v[i] + cross(g.omega[i], q.x - g.x[i]));
+            const ContactForce cf =
+                contact_force(point_law, q.h, q.n, vrel, gn, xi[k], spring_dt, Friction);
+            if constexpr (Friction)
+                history_.append(static_cast<std::size_t>(p), *rec, Spring{q.id, xi[k], body[k]});
+            apply_pair_force(g, i, j, q.x, cf.fn * q.n + cf.ft * perp(q.n));
+            max_overlap = std::max(max_overlap, q.h / rmin);
+            if (q.fallback || q.h > 0.05 * rmin) ++deep_contacts_;
+            if constexpr (Record)
+                table.push_back(ContactPoint{i, j, q.id, q.x, q.n, q.h, cf.fn, cf.ft, q.type,
+                                             static_cast<std::uint8_t>(active), cf.sliding});
+        }
+    };
+    // More than 2 points is a deep fallback: rare, kept out of line so that the common cases
+    // stay small enough for the compiler to inline what they call.
+    auto deep_pair_points = [&](int count) __attribute__((noinline)) {
+        pair_points.template operator()<0>(count);
+    };
+
+    for (i = 0; i < n; ++i) {
         const PolygonView pi = view(i);
         const int last = nl.first[i + 1];
-        for (int p = nl.first[i]; p < last; ++p) {
-            const int j = nl.partner[p];
+        for (p = nl.first[i]; p < last; ++p) {
+            j = nl.partner[p];
             // Partners are scattered in memory and the narrow phase stalls on the first read of
             // j's block: ask for the block of the pair after next now (a hint only).
             if (p + 2 < last) {
@@ -266,12 +313,11 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                 __builtin_prefetch(&g.f[j2], 1);
                 __builtin_prefetch(&g.omega[j2]);
                 __builtin_prefetch(&g.torque[j2], 1);
-                __builtin_prefetch(&g.mass[j2]);
             }
-            PolygonPairHistory::Record& rec = history_[static_cast<std::size_t>(p)];
+            rec = &history_[static_cast<std::size_t>(p)];
             // A pair that returns without writing springs loses last step's (they are in place).
-            auto no_springs = [&rec] {
-                if constexpr (Friction) PolygonPairHistory::clear_springs(rec);
+            auto no_springs = [&] {
+                if constexpr (Friction) PolygonPairHistory::clear_springs(*rec);
             };
             const double reach = bound_[i] + bound_[j] + alert_;
             if (norm2(g.x[j] - g.x[i]) >= reach * reach) {
@@ -279,12 +325,8 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                 continue;
             }
             const PolygonView pj = view(j);
-            // Before the narrow phase, which does not need it: the division and the square root
-            // then run while collide() does (after it they were a latency the point law waited
-            // for); wasted only on the pairs that turn out not to touch.
-            const double meff = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
-            const double gn = damp * std::sqrt(meff);
-            ShadowState& st = rec.shadow;
+            gn = pair_damping_[static_cast<std::size_t>(p)];
+            ShadowState& st = rec->shadow;
             const int ref_body = st.ref_body, ref_edge = st.ref_edge;
             const int count = collide(pi, pj, st, alert_, mode_, pts, hysteresis_);
             if (count == 0) {
@@ -293,40 +335,18 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
             }
             if (ref_body >= 0 && (st.ref_body != ref_body || st.ref_edge != ref_edge))
                 ++reference_switches_;
-            int active = 0;
-            for (int k = 0; k < count; ++k) active += pts[k].h > 0.0 ? 1 : 0;
-            if (active == 0) {
-                no_springs();
-                continue;
-            }
-
-            const double rmin = std::min(bound_[i], bound_[j]);
-            if constexpr (Friction) {
-                point_law.mu = pair_friction(g, i, j, law.mu, mu_override_);
-                for (int k = 0; k < count; ++k) body[k] = to_body(pts[k].x, g.x[i], rotation_[i]);
-                if (!match_in_order(rec, pts, count, xi)) {
-                    Spring old[PolygonPairHistory::max_springs];
-                    const int nold = history_.previous(static_cast<std::size_t>(p), old);
-                    springs_created_ += match_springs(old, nold, pts, count, body,
-                                                      std::min(match_tol_[i], match_tol_[j]), xi);
-                }
-                PolygonPairHistory::clear_springs(rec);
-            }
-            for (int k = 0; k < count; ++k) {
-                const ShadowPoint& q = pts[k];
-                if (!(q.h > 0.0)) continue;
-                const Vec2 vrel = (g.v[j] + cross(g.omega[j], q.x - g.x[j])) -
-                                  (g.v[i] + cross(g.omega[i], q.x - g.x[i]));
-                const ContactForce cf =
-                    contact_force(point_law, q.h, q.n, vrel, gn, xi[k], spring_dt, Friction);
-                if constexpr (Friction)
-                    history_.append(static_cast<std::size_t>(p), rec, Spring{q.id, xi[k], body[k]});
-                apply_pair_force(g, i, j, q.x, cf.fn * q.n + cf.ft * perp(q.n));
-                max_overlap = std::max(max_overlap, q.h / rmin);
-                if (q.fallback || q.h > 0.05 * rmin) ++deep_contacts_;
-                if constexpr (Record)
-                    table.push_back(ContactPoint{i, j, q.id, q.x, q.n, q.h, cf.fn, cf.ft, q.type,
-                                                 static_cast<std::uint8_t>(active), cf.sliding});
+            // The point count is 1 or 2 about at random: one switch on it, then loops of a
+            // compile-time length, instead of a mispredicted exit in each of the loops below.
+            switch (count) {
+            case 1:
+                pair_points.template operator()<1>(1);
+                break;
+            case 2:
+                pair_points.template operator()<2>(2);
+                break;
+            default:
+                deep_pair_points(count);
+                break;
             }
         }
     }
@@ -422,6 +442,7 @@ void PolygonShadowPair::compute() {
         builds_seen_ = nl.builds;
     }
     history_.resize(pairs);
+    update_pair_damping();
     if (grain_friction)
         history_.begin_step();
     else if (history_.size() > 0)
@@ -457,6 +478,31 @@ void PolygonShadowPair::compute() {
                                      "low for the load",
                                      sim_.step, max_overlap_));
     }
+}
+
+void PolygonShadowPair::update_pair_damping() {
+    const Grains& g = sim_.grains;
+    const NeighborList& nl = sim_.neighbors;
+    const ContactLaw& law = coeff_.grain;
+    const double damp = 2.0 * law.zeta * std::sqrt(law.kn);
+    // Masses change only under fix expand or set: most steps compare 8 bytes per grain instead
+    // of a division and a square root per pair.
+    const bool same =
+        damping_builds_ == nl.builds && damping_law_ == damp &&
+        pair_damping_.size() == nl.pair_count() && damping_mass_.size() == g.mass.size() &&
+        std::memcmp(damping_mass_.data(), g.mass.data(), g.mass.size() * sizeof(double)) == 0;
+    if (same) return;
+    pair_damping_.resize(nl.pair_count());
+    const int n = static_cast<int>(g.count());
+    for (int i = 0; i < n; ++i)
+        for (int p = nl.first[i]; p < nl.first[i + 1]; ++p) {
+            const int j = nl.partner[p];
+            const double meff = g.mass[i] * g.mass[j] / (g.mass[i] + g.mass[j]);
+            pair_damping_[static_cast<std::size_t>(p)] = damp * std::sqrt(meff);
+        }
+    damping_mass_ = g.mass;
+    damping_law_ = damp;
+    damping_builds_ = nl.builds;
 }
 
 void PolygonShadowPair::write_state(BinaryWriter& w) const {

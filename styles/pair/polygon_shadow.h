@@ -66,6 +66,7 @@ private:
     void refresh_polygons();
     PolygonView view(int i) const; ///< grain i as the narrow phase sees it (after the refresh)
     void restore_saved_state();
+    void update_pair_damping();
 
     PairCoefficients coeff_;
     NormalMode mode_ = NormalMode::vertex_edge;
@@ -74,6 +75,12 @@ private:
 
     PolygonPairHistory history_;  ///< per neighbour pair: narrow-phase state and springs
     ContactHistory wall_history_; ///< grain-wall springs, slot = 4 * grain + side
+    /// Per neighbour pair, g_n = 2 zeta sqrt(k_n m_eff) of the law, kept until the list, a mass
+    /// or the law changes (the pair loop then waits for no division or square root).
+    std::vector<double> pair_damping_;
+    std::vector<double> damping_mass_; ///< the masses pair_damping_ was computed with
+    double damping_law_ = -1.0;        ///< and 2 zeta sqrt(k_n)
+    long long damping_builds_ = -1;    ///< and the list's build
     long long builds_seen_ = -1;
     long long init_step_ = -1;
     bool setup_pending_ = false;
