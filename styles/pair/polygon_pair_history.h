@@ -88,13 +88,14 @@ public:
     static void clear_springs(Record& r) { r.springs = 0; }
     /// Writes the next spring of `pair` this step (after clear_springs, all springs of a pair
     /// consecutively, in point order).
-    void append(std::size_t pair, Record& r, const Spring& s) {
+    /// Inlined by force: it runs for every contact point, its overflow branch almost never.
+    [[gnu::always_inline]] void append(std::size_t pair, Record& r, const Spring& s) {
         if (r.springs < inline_springs) {
             r.feature[r.springs] = s.feature;
             r.xi[r.springs] = s.xi;
             r.body_point[r.springs] = s.body_point;
         } else {
-            overflow_.push_back({pair, s});
+            append_overflow(pair, s);
         }
         ++r.springs;
         ++size_;
@@ -116,6 +117,10 @@ private:
         std::size_t pair = 0;
         Spring spring;
     };
+
+    [[gnu::noinline]] void append_overflow(std::size_t pair, const Spring& s) {
+        overflow_.push_back({pair, s});
+    }
 
     int gather(std::size_t pair, const std::vector<OverflowSpring>& overflow,
                Spring out[max_springs]) const {
