@@ -15,6 +15,12 @@
 // i, vertex or edge of j); a point whose id changed (edges sliding past each other, exactly
 // aligned corners) takes the nearest unclaimed old spring of its pair within 5% of the shorter
 // edge, by body-frame position in i.
+// Storage: one 64-byte record per neighbour pair (styles/pair/polygon_pair_history.h) holds the
+// narrow phase's state and the pair's first two springs, rewritten in place each step (a third
+// or fourth spring, from a deep fallback, in an overflow list); records follow their pairs
+// through rebuilds, and the restart data keys springs by grain tags as before. Grain-wall springs
+// stay in a ContactHistory. The damping coefficient of each pair is cached until the list, a
+// mass or the law changes.
 // normal edge (default, Mode B'): each end is a vertex against an edge, its depth and force are
 //   measured along that edge's normal: the force is -grad(k_n h^2/2), energy is conserved.
 // normal common (Mode A, LMGC90): both ends use the reference edge's normal.
