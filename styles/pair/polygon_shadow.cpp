@@ -201,13 +201,23 @@ void PolygonShadowPair::refresh_polygons() {
             // Straight into the padded block, which is all the narrow phase and the walls read
             // of such a grain (the arrays below stay unwritten for it).
             double* block = soa_[i].value;
-            for (int k = 0; k < s.count; ++k) {
-                const double len = scale * shapes.edge_length[s.first + k];
-                set_soa_edge(block, k, g.x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn),
-                             rotate(shapes.edge_normal[s.first + k], c, sn), len);
-                shortest = std::min(shortest, len);
+            auto write_edges = [&](int count) {
+                for (int k = 0; k < count; ++k) {
+                    const double len = scale * shapes.edge_length[s.first + k];
+                    set_soa_edge(block, k,
+                                 g.x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn),
+                                 rotate(shapes.edge_normal[s.first + k], c, sn), len);
+                    shortest = std::min(shortest, len);
+                }
+            };
+            // A full block (hexagons) has a loop of fixed length, unrolled, and no padding but
+            // the tail, which only pad_soa writes, always to zero (and resize zeroed).
+            if (s.count == soa_width) {
+                write_edges(soa_width);
+            } else {
+                write_edges(s.count);
+                pad_soa(block, s.count);
             }
-            pad_soa(block, s.count);
             match_tol_[i] = 0.05 * shortest;
             continue;
         }
