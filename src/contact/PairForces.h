@@ -9,9 +9,7 @@
 namespace granula {
 
 /// Accumulates the force F (on j, at world point x) on grains i and j: force and torque.
-/// Always inlined: a call per contact point costs about what its body does, and GCC stops
-/// inlining it into a pair loop that has grown large (polygon/shadow's, specialised by count).
-[[gnu::always_inline]] inline void apply_pair_force(Grains& g, int i, int j, Vec2 x, Vec2 F) {
+inline void apply_pair_force(Grains& g, int i, int j, Vec2 x, Vec2 F) {
     g.f[i] -= F;
     g.f[j] += F;
     g.torque[i] -= cross(x - g.x[i], F);

@@ -17,6 +17,17 @@ namespace {
 constexpr const char* style_name = "polygon/shadow";
 constexpr std::uint32_t state_magic = 0x50534831u; // "PSH1": guards against a foreign buffer
 
+/// apply_pair_force (src/contact/PairForces.h), the same operations in the same order, forced
+/// inline: GCC outlines the shared one from this pair loop (specialised by point count), where a
+/// call per point costs what its body does. Forcing it in the shared header instead changed the
+/// inlining in pair_style clump (its disc benchmark 30% slower).
+[[gnu::always_inline]] inline void add_point_force(Grains& g, int i, int j, Vec2 x, Vec2 F) {
+    g.f[i] -= F;
+    g.f[j] += F;
+    g.torque[i] -= cross(x - g.x[i], F);
+    g.torque[j] += cross(x - g.x[j], F);
+}
+
 /// Body-frame coordinates of world point x in a grain at c with rotation (cos, sin).
 inline Vec2 to_body(Vec2 x, Vec2 c, Vec2 rot) {
     return rotate(x - c, rot.x, -rot.y);
@@ -293,7 +304,7 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                 contact_force(point_law, q.h, q.n, vrel, gn, xi[k], spring_dt, Friction);
             if constexpr (Friction)
                 history_.append(static_cast<std::size_t>(p), *rec, Spring{q.id, xi[k], body[k]});
-            apply_pair_force(g, i, j, q.x, cf.fn * q.n + cf.ft * perp(q.n));
+            add_point_force(g, i, j, q.x, cf.fn * q.n + cf.ft * perp(q.n));
             max_overlap = std::max(max_overlap, q.h / rmin);
             if (q.fallback || q.h > 0.05 * rmin) ++deep_contacts_;
             if constexpr (Record)
