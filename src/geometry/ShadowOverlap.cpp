@@ -188,13 +188,13 @@ inline double separation_across(const double* a, int k, const double* b) {
 #endif
 }
 
-/// Certifies the search just done (ShadowState::expiry): the largest separation s1 (edge `top`
+/// Certifies the search just done (ShadowCertificate): the largest separation s1 (edge `top`
 /// of the 12, i's edges then j's), the next largest edge as the second candidate, and the third
 /// largest s3. Each separation changes by at most the motion of the two grains, which their
 /// clocks add up, so while the clocks have advanced by less than (s1 - s3) / 2 no third edge
 /// can reach either candidate, and evaluating the two decides exactly.
 inline void certify(const double s[2 * soa_width], int top, double clock, const double* a,
-                    const double* b, ShadowState& state) {
+                    const double* b, ShadowCertificate& certificate) {
     int second = -1;
     double s2 = -infinity;
     for (int k = 0; k < 2 * soa_width; ++k)
@@ -210,9 +210,9 @@ inline void certify(const double s[2 * soa_width], int top, double clock, const 
     const double margin = 1e-13 * (std::abs(a[0]) + std::abs(a[soa_width]) + std::abs(b[0]) +
                                    std::abs(b[soa_width]) + std::abs(clock)) +
                           1e-9 * (s[top] - s3);
-    state.candidate[0] = static_cast<std::int8_t>(top);
-    state.candidate[1] = static_cast<std::int8_t>(second);
-    state.expiry = clock + 0.5 * (s[top] - s3) - margin;
+    certificate.candidate[0] = static_cast<std::int8_t>(top);
+    certificate.candidate[1] = static_cast<std::int8_t>(second);
+    certificate.expiry = clock + 0.5 * (s[top] - s3) - margin;
 }
 
 inline int next(int k, int n) {
@@ -229,7 +229,8 @@ namespace {
 template <bool Padded>
 [[gnu::always_inline]] inline int collide_pair(const PolygonView& pi, const PolygonView& pj,
                                                ShadowState& state, double alert, NormalMode mode,
-                                               ShadowPoint out[4], double hysteresis) {
+                                               ShadowPoint out[4], double hysteresis,
+                                               ShadowCertificate* certificate) {
     // 0. Temporal coherence: still separated along last step's axis?
     if (state.sep_body >= 0) {
         const PolygonView& a = state.sep_body == 0 ? pi : pj;
@@ -245,11 +246,12 @@ template <bool Padded>
     Axis ai, aj;
     if constexpr (Padded) {
         const double clock = pi.soa[soa_clock] + pj.soa[soa_clock];
-        bool certified = clock < state.expiry; // false without clocks (NaN) or certificate
+        // False without clocks (NaN), without a certificate, or past its expiry.
+        bool certified = certificate != nullptr && clock < certificate->expiry;
         if (certified) {
-            // Only the two candidates can hold the largest separation (ShadowState::expiry):
+            // Only the two candidates can hold the largest separation (ShadowCertificate):
             // their exact values decide as the full search would.
-            const int c0 = state.candidate[0], c1 = state.candidate[1];
+            const int c0 = certificate->candidate[0], c1 = certificate->candidate[1];
             const double v0 = c0 < soa_width ? separation_across(pi.soa, c0, pj.soa)
                                              : separation_across(pj.soa, c0 - soa_width, pi.soa);
             const double v1 = c1 < soa_width ? separation_across(pi.soa, c1, pj.soa)
@@ -278,7 +280,7 @@ template <bool Padded>
             separations_soa(pj.soa, pi.soa, sj);
             if (watch_i >= 0) s_old = si[watch_i];
             if (watch_j >= 0) s_old = sj[watch_j];
-            state.expiry = -infinity;
+            if (certificate != nullptr) certificate->drop();
             ai = pick_axis(si, alert);
             if (ai.s > alert) {
                 state.sep_body = 0;
@@ -286,9 +288,9 @@ template <bool Padded>
                 return 0;
             }
             aj = pick_axis(sj, alert);
-            if (!(aj.s > alert))
+            if (!(aj.s > alert) && certificate != nullptr)
                 certify(s12, ai.s >= aj.s ? ai.edge : soa_width + aj.edge, clock, pi.soa, pj.soa,
-                        state);
+                        *certificate);
         }
     } else {
         if (watch_i >= 0) s_old = separation(pi, watch_i, pj);
@@ -446,10 +448,11 @@ template <bool Padded>
 } // namespace
 
 int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, double alert,
-            NormalMode mode, ShadowPoint out[4], double hysteresis) {
+            NormalMode mode, ShadowPoint out[4], double hysteresis,
+            ShadowCertificate* certificate) {
     return pi.soa != nullptr && pj.soa != nullptr
-               ? collide_pair<true>(pi, pj, state, alert, mode, out, hysteresis)
-               : collide_pair<false>(pi, pj, state, alert, mode, out, hysteresis);
+               ? collide_pair<true>(pi, pj, state, alert, mode, out, hysteresis, certificate)
+               : collide_pair<false>(pi, pj, state, alert, mode, out, hysteresis, nullptr);
 }
 
 void pad_soa(double* out, int n) {

@@ -89,7 +89,7 @@ inline constexpr int soa_stride = (6 * soa_width + 1 + 7) / 8 * 8;
 ///   |dx| + |dtheta| (r + 4 r_max + alert) + |ds| rho,
 /// r_max the largest bounding radius, provided every pair the grain is collided with is within
 /// its bounding circles plus alert at both ends of the step. A caller that provides clocks must
-/// reset a pair's ShadowState::expiry when that does not hold (a pair it skipped).
+/// drop a pair's ShadowCertificate when that does not hold (a pair it skipped).
 inline void set_soa_clock(double* out, double clock) {
     out[soa_clock] = clock;
 }
@@ -125,13 +125,20 @@ struct ShadowState {
     std::int8_t ref_body = -1; ///< last reference edge: -1 none, 0 on i, 1 on j
     std::int16_t sep_edge = 0;
     std::int16_t ref_edge = 0;
-    /// Certified search (padded polygons with motion clocks, set_soa_clock): while the sum of
-    /// the two clocks is below expiry, no edge but these two (0-5 edges of i, 6-11 of j) can hold
-    /// the largest separation, so only they are evaluated; the answer is the full search's.
+
+    void reset() { *this = ShadowState{}; }
+};
+
+/// Per-pair certificate of the search (padded polygons with motion clocks, set_soa_clock): while
+/// the sum of the two grains' clocks is below expiry, no edge but the two candidates (0-5: edges
+/// of i, 6-11: edges of j) can hold the largest separation, so only they are evaluated; the
+/// answer is the full search's. Kept beside ShadowState (optional: collide() without one
+/// searches in full every step).
+struct ShadowCertificate {
     std::int8_t candidate[2] = {0, 0};
     double expiry = -std::numeric_limits<double>::infinity();
 
-    void reset() { *this = ShadowState{}; }
+    void drop() { expiry = -std::numeric_limits<double>::infinity(); }
 };
 
 /// One end of the common segment (or the fallback point).
@@ -179,8 +186,10 @@ inline constexpr double hysteresis_rel = 1e-6;
 /// alert >= 0: pairs separated by more than alert return 0 and cache the separating axis; ends
 /// with h > -alert are returned. hysteresis < 0 means hysteresis_rel x the reference edge length;
 /// 0 switches it off. Returns the number of points written to out.
+/// certificate: optional (see ShadowCertificate); used and renewed when both views are padded.
 int collide(const PolygonView& i, const PolygonView& j, ShadowState& state, double alert,
-            NormalMode mode, ShadowPoint out[4], double hysteresis = -1.0);
+            NormalMode mode, ShadowPoint out[4], double hysteresis = -1.0,
+            ShadowCertificate* certificate = nullptr);
 
 /// Contact points of polygon i against a wall (an infinite line through wall_point, with unit
 /// normal wall_normal pointing into the domain, i.e. towards the grains). The wall edge is the

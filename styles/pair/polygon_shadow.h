@@ -15,6 +15,12 @@
 // i, vertex or edge of j); a point whose id changed (edges sliding past each other, exactly
 // aligned corners) takes the nearest unclaimed old spring of its pair within 5% of the shorter
 // edge, by body-frame position in i.
+// Storage: one 64-byte record per neighbour pair (styles/pair/polygon_pair_history.h) holds the
+// narrow phase's state and the pair's first two springs, rewritten in place each step (a third
+// or fourth spring, from a deep fallback, in an overflow list); records follow their pairs
+// through rebuilds, and the restart data keys springs by grain tags as before. Grain-wall springs
+// stay in a ContactHistory. The damping coefficient of each pair is cached until the list, a
+// mass or the law changes.
 // normal edge (default, Mode B'): each end is a vertex against an edge, its depth and force are
 //   measured along that edge's normal: the force is -grad(k_n h^2/2), energy is conserved.
 // normal common (Mode A, LMGC90): both ends use the reference edge's normal.
@@ -30,12 +36,13 @@
 // never moves such a circle, so the list's displacement criterion is exact for rotating polygons.
 // Narrow phase: each grain of <= 6 vertices carries a motion clock (advance_clocks: how far any
 // of its separations can have moved since the run began), so that a pair's search can reuse its
-// certificate (ShadowState::expiry) and evaluate two edges instead of twelve, with the same
+// certificate (ShadowCertificate) and evaluate two edges instead of twelve, with the same
 // answer; a pair that leaves reach drops its certificate (the clock's bound assumes reach).
 #include "api/Style.h"
 #include "contact/ContactHistory.h"
 #include "contact/PairCoefficients.h"
 #include "geometry/ShadowOverlap.h"
+#include "styles/pair/polygon_pair_history.h"
 
 #include <vector>
 
@@ -61,7 +68,7 @@ public:
     long long springs_created() const { return springs_created_; } ///< points that began at xi = 0
     long long reference_switches() const { return reference_switches_; }
     /// Neighbour pairs whose next narrow phase runs on a certificate (two edges evaluated
-    /// instead of all, ShadowState::expiry).
+    /// instead of all, ShadowCertificate).
     std::size_t certified_pairs() const;
     /// Off: the full search at every step (no motion clocks). The answers are the same bit for
     /// bit either way; this exists to check that they are.
@@ -76,16 +83,21 @@ private:
     void advance_clocks(); ///< the narrow phase's motion clocks (set_soa_clock), after refresh
     PolygonView view(int i) const; ///< grain i as the narrow phase sees it (after the refresh)
     void restore_saved_state();
+    void update_pair_damping();
 
     PairCoefficients coeff_;
     NormalMode mode_ = NormalMode::vertex_edge;
     double alert_ = 0.0;
     double hysteresis_ = -1.0; ///< < 0: the geometry's default (1e-6 x reference edge length)
 
-    ContactHistory history_;         ///< grain-grain springs, one slot per neighbour pair
-    ContactHistory wall_history_;    ///< grain-wall springs, slot = 4 * grain + side
-    std::vector<ShadowState> state_; ///< per neighbour pair: cached axis and reference edge
-    std::vector<ShadowState> state_scratch_;
+    PolygonPairHistory history_;  ///< per neighbour pair: narrow-phase state and springs
+    ContactHistory wall_history_; ///< grain-wall springs, slot = 4 * grain + side
+    /// Per neighbour pair, g_n = 2 zeta sqrt(k_n m_eff) of the law, kept until the list, a mass
+    /// or the law changes (the pair loop then waits for no division or square root).
+    std::vector<double> pair_damping_;
+    std::vector<double> damping_mass_; ///< the masses pair_damping_ was computed with
+    double damping_law_ = -1.0;        ///< and 2 zeta sqrt(k_n)
+    long long damping_builds_ = -1;    ///< and the list's build
     long long builds_seen_ = -1;
     long long init_step_ = -1;
     bool setup_pending_ = false;
@@ -116,6 +128,7 @@ private:
     std::vector<double> clock_theta_, clock_size_;
     double clock_rmax_ = 0.0;
     bool certify_ = true;
+    std::vector<ShadowCertificate> certificates_; ///< per neighbour pair (collide's)
 
     // Restart: springs and states keyed by grain tags, turned back into slots at the next compute
     // (the neighbour list of the restarted run need not be the one that was saved).

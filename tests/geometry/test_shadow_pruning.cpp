@@ -233,7 +233,7 @@ TEST(ShadowPruning, PaddedAgainstUnpaddedReturnsTheBruteForceAnswerBitForBit) {
     EXPECT_GT(in_contact, compared / 10);
 }
 
-// The certified search (ShadowState::expiry, set_soa_clock): with motion clocks that follow the
+// The certified search (ShadowCertificate, set_soa_clock): with motion clocks that follow the
 // contract of set_soa_clock, a pair whose clocks advanced by less than half the gap between its
 // largest and third largest separation evaluates two edges only, and must still return the full
 // search's answer bit for bit. Walks at several speeds, so that certificates are both used and
@@ -266,6 +266,7 @@ ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
         Vec2 rel{start * std::cos(dir), start * std::sin(dir)};
         const Vec2 vel = -speed * (0.004 + 0.004 * u(rng)) * rel;
         ShadowState brute_state, clocked_state;
+        ShadowCertificate certificate;
         double clock_a = 0.0, clock_b = 0.0;
         Vec2 last_a = origin, last_b = origin + rel;
         double last_ta = ta, last_tb = tb;
@@ -285,11 +286,12 @@ ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
             set_soa_clock(a.soa.data(), clock_a);
             set_soa_clock(b.soa.data(), clock_b);
             if (norm(rel) >= ra + rb + alert) // beyond reach: the caller drops the certificate
-                clocked_state.expiry = -std::numeric_limits<double>::infinity();
-            out.certified += clock_a + clock_b < clocked_state.expiry ? 1 : 0;
+                certificate.drop();
+            out.certified += clock_a + clock_b < certificate.expiry ? 1 : 0;
             ShadowPoint p[4], q[4];
             const int n = collide(a.brute(), b.brute(), brute_state, alert, mode, p);
-            const int m = collide(a.padded(), b.padded(), clocked_state, alert, mode, q);
+            const int m =
+                collide(a.padded(), b.padded(), clocked_state, alert, mode, q, -1.0, &certificate);
             bool same = n == m && brute_state.sep_body == clocked_state.sep_body &&
                         brute_state.sep_edge == clocked_state.sep_edge &&
                         brute_state.ref_body == clocked_state.ref_body &&
@@ -301,7 +303,7 @@ ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
                                   << " points";
                 ++out.mismatches;
                 clocked_state = brute_state; // go on from the right state
-                clocked_state.expiry = -std::numeric_limits<double>::infinity();
+                certificate.drop();
                 if (honest_clock) return out;
             }
             ++out.compared;

@@ -1,4 +1,4 @@
-// The narrow phase's certificates in pair_style polygon/shadow (ShadowState::expiry, motion
+// The narrow phase's certificates in pair_style polygon/shadow (ShadowCertificate, motion
 // clocks advanced per grain each step): a pile of study hexagons falling into a box, through
 // impacts, sliding, neighbour rebuilds, pairs leaving and entering reach, and wall contacts,
 // must follow exactly the same trajectory with and without certificates, while most contacting
