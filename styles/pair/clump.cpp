@@ -23,7 +23,7 @@ void ClumpPair::reset_history() {
     history_.clear();
     wall_history_.clear();
     builds_seen_ = -1;
-    wall_selection_build_ = -1;
+    wall_candidates_.invalidate();
 }
 
 void ClumpPair::init() {
@@ -40,7 +40,7 @@ void ClumpPair::init() {
     size_buffers();
     init_step_ = sim_.step;
     setup_pending_ = true;
-    wall_selection_build_ = -1; // grains or walls may have been changed by the deck
+    wall_candidates_.invalidate(); // grains or walls may have been changed by the deck
 }
 
 void ClumpPair::size_buffers() {
@@ -72,32 +72,6 @@ void ClumpPair::refresh_members() {
             member_r_[m] = scale * shapes.member_radius[s.first + k];
         }
     }
-}
-
-void ClumpPair::select_wall_candidates() {
-    const Grains& g = sim_.grains;
-    const Box& box = sim_.box;
-    const NeighborList& nl = sim_.neighbors;
-    const double skin = nl.skin_used;
-    bool stale = nl.builds != wall_selection_build_;
-    for (int side = 0; side < 4 && !stale; ++side)
-        stale = box.wall[side].exists &&
-                std::abs(box.wall[side].position - wall_position_at_selection_[side]) > 0.5 * skin;
-    if (!stale) return;
-    const int n = static_cast<int>(g.count());
-    for (int side = 0; side < 4; ++side) {
-        auto& list = wall_candidates_[side];
-        list.clear();
-        const Wall& wall = box.wall[side];
-        wall_position_at_selection_[side] = wall.position;
-        if (!wall.exists) continue;
-        const double sign = (side == xlo || side == ylo) ? 1.0 : -1.0;
-        for (int i = 0; i < n; ++i) {
-            const double coord = side < 2 ? g.x[i].x : g.x[i].y;
-            if (sign * (coord - wall.position) < bound_[i] + skin) list.push_back(i);
-        }
-    }
-    wall_selection_build_ = nl.builds;
 }
 
 template <bool Discs, bool Friction, bool Record> void ClumpPair::compute_grains(double spring_dt) {
@@ -250,7 +224,7 @@ void ClumpPair::compute() {
     const std::size_t n = sim_.grains.count();
     if (member_first_.size() != n + 1) size_buffers(); // grains added or removed mid-run
     refresh_members();
-    select_wall_candidates();
+    wall_candidates_.update(sim_.grains, sim_.box, sim_.neighbors, bound_);
     // The run's setup recomputes the forces of a step already integrated: the springs keep their
     // elongation (LAMMPS's shearupdate = 0 in setup), so that splitting a run changes nothing.
     const bool setup = setup_pending_ && sim_.step == init_step_;

@@ -17,6 +17,7 @@
 #include "api/Style.h"
 #include "contact/ContactHistory.h"
 #include "contact/PairCoefficients.h"
+#include "neighbor/WallCandidates.h"
 
 namespace granula {
 
@@ -40,7 +41,6 @@ private:
     template <bool Discs, bool Friction, bool Record> void compute_grains(double spring_dt);
     template <bool Discs, bool Friction, bool Record> void compute_walls(double spring_dt);
     void refresh_members();
-    void select_wall_candidates();
     void size_buffers();
 
     PairCoefficients coeff_;
@@ -61,9 +61,7 @@ private:
     /// radius + skin of the wall at selection time. Between neighbour rebuilds a grain moves and
     /// grows less than skin/2 in all; reselecting also when a wall has moved skin/2 keeps every
     /// possible wall contact in the list, so the scan is O(grains near walls), not O(N).
-    std::vector<int> wall_candidates_[4];
-    double wall_position_at_selection_[4] = {};
-    long long wall_selection_build_ = -1;
+    WallCandidates wall_candidates_; ///< grains near each wall, chosen at list rebuilds
     // World-frame member discs, refreshed once per step (CSR by grain).
     std::vector<int> member_first_;
     std::vector<Vec2> member_x_;

@@ -155,6 +155,7 @@ void PolygonShadowPair::coeff(const Args& args) {
 
 void PolygonShadowPair::reset_history() {
     history_.clear();
+    wall_candidates_.invalidate();
     certificates_.clear();
     wall_history_.clear();
     builds_seen_ = -1;
@@ -207,6 +208,7 @@ void PolygonShadowPair::size_buffers() {
     for (std::size_t i = 0; i < n; ++i)
         clock_rmax_ = std::max(clock_rmax_, g.size[i] * shapes[g.shape[i]].bounding_radius);
     for (ShadowCertificate& c : certificates_) c.drop();
+    wall_candidates_.invalidate(); // rows or walls may have been changed by the deck
 }
 
 std::size_t PolygonShadowPair::certified_pairs() const {
@@ -432,7 +434,6 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_walls(doub
     Box& box = sim_.box;
     const ContactLaw& law = coeff_.wall;
     const double damp = 2.0 * law.zeta * std::sqrt(law.kn);
-    const int n = static_cast<int>(g.count());
     auto& table = sim_.contacts.points;
     double max_overlap = max_overlap_;
     ContactLaw point_law = law;
@@ -445,7 +446,7 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_walls(doub
         const Vec2 wall_point = side < 2 ? Vec2{wall.position, 0.0} : Vec2{0.0, wall.position};
         const double sign = (side == xlo || side == ylo) ? 1.0 : -1.0;
         const Vec2 wall_velocity = side < 2 ? Vec2{wall.velocity, 0.0} : Vec2{0.0, wall.velocity};
-        for (int i = 0; i < n; ++i) {
+        for (int i : wall_candidates_[side]) {
             const double coord = side < 2 ? g.x[i].x : g.x[i].y;
             if (sign * (coord - wall.position) >= bound_[i] + alert_) continue;
             const PolygonView pi = view(i);
@@ -500,6 +501,7 @@ void PolygonShadowPair::compute() {
     const std::size_t n = sim_.grains.count();
     if (vertex_first_.size() != n + 1) size_buffers(); // grains added or removed mid-run
     refresh_polygons();
+    wall_candidates_.update(sim_.grains, sim_.box, nl, bound_, alert_);
     if (certify_) advance_clocks(); // else collide() gets no certificate (compute_grains)
     // The run's setup recomputes the forces of a step already integrated: the springs keep their
     // elongation (LAMMPS's shearupdate = 0 in setup), so that splitting a run changes nothing.

@@ -42,6 +42,7 @@
 #include "contact/ContactHistory.h"
 #include "contact/PairCoefficients.h"
 #include "geometry/ShadowOverlap.h"
+#include "neighbor/WallCandidates.h"
 #include "styles/pair/polygon_pair_history.h"
 
 #include <vector>
@@ -129,6 +130,7 @@ private:
     double clock_rmax_ = 0.0;
     bool certify_ = true;
     std::vector<ShadowCertificate> certificates_; ///< per neighbour pair (collide's)
+    WallCandidates wall_candidates_;              ///< grains near each wall, chosen at rebuilds
 
     // Restart: springs and states keyed by grain tags, turned back into slots at the next compute
     // (the neighbour list of the restarted run need not be the one that was saved).
