@@ -344,11 +344,30 @@ template <bool Padded>
     // 3. Incident edge: the most anti-parallel normal (ties: lower index).
     int e = -1;
     if constexpr (Padded) { // the largest of -n.N_m over the padded block: padding gives -0
-        double d[soa_width];
-        for (int m = 0; m < soa_width; ++m)
-            d[m] = -(n.x * I.soa[2 * soa_width + m] + n.y * I.soa[3 * soa_width + m]);
-        e = first_largest(d);
-        if (e >= I.n) e = -1; // only when no real edge faces away (not a polygon): the loop
+        // Each -n.N_m moves by at most the turn of both polygons: while they have turned by
+        // less than half the gap to the runner-up, last search's edge is still the largest.
+        const double turn = pi.soa[soa_clock + 1] + pj.soa[soa_clock + 1];
+        const int ref_id = rb * soa_width + rk;
+        if (certificate != nullptr && certificate->incident_of == ref_id &&
+            turn < certificate->incident_expiry) {
+            e = certificate->incident;
+        } else {
+            double d[soa_width];
+            for (int m = 0; m < soa_width; ++m)
+                d[m] = -(n.x * I.soa[2 * soa_width + m] + n.y * I.soa[3 * soa_width + m]);
+            e = first_largest(d);
+            if (e >= I.n) e = -1; // only when no real edge faces away (not a polygon): the loop
+            if (certificate != nullptr && e >= 0) {
+                double runner_up = -infinity;
+                for (int m = 0; m < I.n; ++m)
+                    if (m != e) runner_up = std::max(runner_up, d[m]);
+                certificate->incident_of = static_cast<std::int8_t>(ref_id);
+                certificate->incident = static_cast<std::int8_t>(e);
+                // NaN turns (no clocks) never certify; rounding: d is O(1).
+                certificate->incident_expiry =
+                    turn + 0.5 * (d[e] - runner_up) - 1e-12 * (1.0 + std::abs(turn));
+            }
+        }
     }
     if (e < 0) {
         e = 0;
@@ -465,7 +484,7 @@ void pad_soa(double* out, int n) {
         out[5 * soa_width + k] = 0.0;
     }
     for (int k = 6 * soa_width; k < soa_stride; ++k) out[k] = 0.0;
-    out[soa_clock] = std::numeric_limits<double>::quiet_NaN(); // no clock: never certified
+    out[soa_clock] = out[soa_clock + 1] = std::numeric_limits<double>::quiet_NaN(); // no clocks
 }
 
 void write_soa(const Vec2* vertex, const Vec2* normal, const double* length, int n, double* out) {

@@ -76,22 +76,24 @@ struct PolygonView {
 /// Width of the padded structure-of-arrays polygon (hexagons: no padding).
 inline constexpr int soa_width = 6;
 /// Doubles per padded polygon: x, y of the vertices, x, y of the edge normals, the edge offsets
-/// normal[k].vertex[k] and the edge lengths (each soa_width long), then the motion clock
-/// (soa_clock), then padding to a multiple of 8 (a caller aligning blocks to 64 bytes keeps each
-/// on 5 cache lines).
+/// normal[k].vertex[k] and the edge lengths (each soa_width long), then the motion clocks
+/// (soa_clock: distance, then turn), then padding to a multiple of 8 (a caller aligning blocks to
+/// 64 bytes keeps each on 5 cache lines).
 inline constexpr int soa_clock = 6 * soa_width;
-inline constexpr int soa_stride = (6 * soa_width + 1 + 7) / 8 * 8;
+inline constexpr int soa_stride = (6 * soa_width + 2 + 7) / 8 * 8;
 
-/// Sets the motion clock of a padded block (after pad_soa, which leaves it NaN: no clock).
-/// The clock is a length that grows, step after step, by at least how far the polygon's
+/// Sets the motion clocks of a padded block (after pad_soa, which leaves them NaN: no clock).
+/// `clock` is a length that grows, step after step, by at least how far the polygon's
 /// separation from any neighbour can have changed: for a grain at x, angle theta, size s with
 /// bounding radius r (shape radius rho = r / s), over a step,
 ///   |dx| + |dtheta| (r + 4 r_max + alert) + |ds| rho,
 /// r_max the largest bounding radius, provided every pair the grain is collided with is within
-/// its bounding circles plus alert at both ends of the step. A caller that provides clocks must
-/// drop a pair's ShadowCertificate when that does not hold (a pair it skipped).
-inline void set_soa_clock(double* out, double clock) {
+/// its bounding circles plus alert at both ends of the step. `turn` grows by |dtheta| (how far
+/// any of its edge normals can have turned). A caller that provides clocks must drop a pair's
+/// ShadowCertificate when that does not hold (a pair it skipped).
+inline void set_soa_clock(double* out, double clock, double turn) {
     out[soa_clock] = clock;
+    out[soa_clock + 1] = turn;
 }
 
 /// Writes the padded structure of arrays of a polygon of n <= soa_width vertices to out
@@ -136,9 +138,17 @@ struct ShadowState {
 /// searches in full every step).
 struct ShadowCertificate {
     std::int8_t candidate[2] = {0, 0};
+    /// The incident edge found for reference edge `incident_of` (0-11 as the candidates): while
+    /// the two turn clocks are below incident_expiry it is still the most anti-parallel one.
+    std::int8_t incident_of = -1;
+    std::int8_t incident = 0;
     double expiry = -std::numeric_limits<double>::infinity();
+    double incident_expiry = -std::numeric_limits<double>::infinity();
 
-    void drop() { expiry = -std::numeric_limits<double>::infinity(); }
+    void drop() {
+        expiry = -std::numeric_limits<double>::infinity();
+        incident_expiry = -std::numeric_limits<double>::infinity();
+    }
 };
 
 /// One end of the common segment (or the fallback point).

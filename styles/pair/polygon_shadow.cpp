@@ -201,6 +201,7 @@ void PolygonShadowPair::size_buffers() {
     // Motion clocks restart (positions may have been set between runs): no certificate of a
     // narrow phase done before survives.
     clock_.assign(n, 0.0);
+    turn_.assign(n, 0.0);
     clock_x_ = g.x;
     clock_theta_ = g.theta;
     clock_size_ = g.size;
@@ -239,10 +240,11 @@ void PolygonShadowPair::advance_clocks() {
                              std::abs(g.theta[i] - clock_theta_[i]) * (r + arm) +
                              std::abs(g.size[i] - clock_size_[i]) * s.bounding_radius;
         clock_[i] += moved * (1.0 + 1e-12); // rounding of the bound itself
+        turn_[i] += std::abs(g.theta[i] - clock_theta_[i]) * (1.0 + 1e-12);
         clock_x_[i] = g.x[i];
         clock_theta_[i] = g.theta[i];
         clock_size_[i] = g.size[i];
-        set_soa_clock(soa_[i].value, clock_[i]);
+        set_soa_clock(soa_[i].value, clock_[i], turn_[i]);
     }
 }
 

@@ -124,7 +124,7 @@ private:
     };
     std::vector<SoaBlock> soa_;
     // Motion clock per grain (set_soa_clock) and the state it was last advanced from.
-    std::vector<double> clock_;
+    std::vector<double> clock_, turn_;
     std::vector<Vec2> clock_x_;
     std::vector<double> clock_theta_, clock_size_;
     double clock_rmax_ = 0.0;

@@ -267,7 +267,7 @@ ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
         const Vec2 vel = -speed * (0.004 + 0.004 * u(rng)) * rel;
         ShadowState brute_state, clocked_state;
         ShadowCertificate certificate;
-        double clock_a = 0.0, clock_b = 0.0;
+        double clock_a = 0.0, clock_b = 0.0, turn_a = 0.0, turn_b = 0.0;
         Vec2 last_a = origin, last_b = origin + rel;
         double last_ta = ta, last_tb = tb;
         const double arm = 4.0 * std::max(ra, rb) + alert;
@@ -278,13 +278,15 @@ ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
             if (honest_clock) { // set_soa_clock's contract
                 clock_a += norm(a.c - last_a) + std::abs(ta - last_ta) * (ra + arm);
                 clock_b += norm(b.c - last_b) + std::abs(tb - last_tb) * (rb + arm);
+                turn_a += std::abs(ta - last_ta);
+                turn_b += std::abs(tb - last_tb);
             }
             last_a = a.c;
             last_b = b.c;
             last_ta = ta;
             last_tb = tb;
-            set_soa_clock(a.soa.data(), clock_a);
-            set_soa_clock(b.soa.data(), clock_b);
+            set_soa_clock(a.soa.data(), clock_a, turn_a);
+            set_soa_clock(b.soa.data(), clock_b, turn_b);
             if (norm(rel) >= ra + rb + alert) // beyond reach: the caller drops the certificate
                 certificate.drop();
             out.certified += clock_a + clock_b < certificate.expiry ? 1 : 0;
