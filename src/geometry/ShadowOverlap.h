@@ -42,7 +42,8 @@
 // the grains' motion, which their clocks add up, so until the clocks have advanced by half that
 // gap only the two candidates can hold the largest separation, and the search evaluates them
 // alone (12 dot products). The answer is the full search's, bit for bit: the skipped edges are
-// provably below both. In a dense packing nearly every contacting pair runs on one.
+// provably below both. In a dense packing nearly every contacting pair runs on one. The incident
+// edge is certified the same way against the polygons' turn (ShadowCertificate::incident).
 // Measured figures: doc/validation/benchmark.md (polygons).
 #include "contact/ContactTable.h"
 #include "core/Vec2.h"
