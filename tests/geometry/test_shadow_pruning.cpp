@@ -94,28 +94,54 @@ bool same_point(const ShadowPoint& a, const ShadowPoint& b) {
            a.fallback == b.fallback;
 }
 
+/// A pair walked through approach, contact, deep overlap and separation: two polygons (b given,
+/// or drawn like a) turning at constant rates, their offset moving straight through each other.
+struct Walk {
+    Body a, b;
+    double ta = 0.0, tb = 0.0, wa = 0.0, wb = 0.0;
+    Vec2 rel, vel;
+    void place(Vec2 origin) {
+        a.place(origin, ta);
+        b.place(origin + rel, tb);
+    }
+    void advance() {
+        ta += wa;
+        tb += wb;
+        rel += vel;
+    }
+};
+
+Walk random_walk(std::mt19937_64& rng, const std::vector<Vec2>* fixed_b = nullptr) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Body a = polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
+    Body b = fixed_b != nullptr ? Body(*fixed_b)
+                                : polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
+    Walk w{std::move(a), std::move(b), 0.0, 0.0, 0.0, 0.0, {}, {}};
+    w.ta = 2 * pi * u(rng);
+    w.tb = 2 * pi * u(rng);
+    w.wa = 0.02 * (u(rng) - 0.5);
+    w.wb = 0.02 * (u(rng) - 0.5);
+    const double reach = 4.0 * u(rng) + 2.0, dir = 2 * pi * u(rng);
+    w.rel = {reach * std::cos(dir), reach * std::sin(dir)};
+    w.vel = -(0.004 + 0.004 * u(rng)) * w.rel; // through contact and beyond
+    return w;
+}
+
 } // namespace
 
 TEST(ShadowPruning, PrunedSearchReturnsTheBruteForceAnswerBitForBit) {
     std::mt19937_64 rng(20261215);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
     long long compared = 0, in_contact = 0, skipped_work = 0;
     for (int walk = 0; walk < 400; ++walk) {
-        Body a = polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
-        Body b = polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
+        Walk w = random_walk(rng);
+        const Body &a = w.a, &b = w.b;
         const NormalMode mode = walk % 2 ? NormalMode::common : NormalMode::vertex_edge;
         const double alert = walk % 3 == 0 ? 0.01 : 0.0;
         // Far coordinates too: the bound's rounding margin must cover them.
         const Vec2 origin = walk % 5 == 0 ? Vec2{1e4, -3e3} : Vec2{0.3, 0.2};
-        double ta = 2 * pi * u(rng), tb = 2 * pi * u(rng), wa = 0.02 * (u(rng) - 0.5),
-               wb = 0.02 * (u(rng) - 0.5);
-        const double reach = 4.0 * u(rng) + 2.0, dir = 2 * pi * u(rng);
-        Vec2 rel{reach * std::cos(dir), reach * std::sin(dir)};
-        const Vec2 vel = -(0.004 + 0.004 * u(rng)) * rel; // through contact and beyond
         ShadowState brute_state, pruned_state;
         for (int step = 0; step < 400; ++step) {
-            a.place(origin, ta);
-            b.place(origin + rel, tb);
+            w.place(origin);
             ShadowPoint p[4], q[4];
             const int n = collide(a.brute(), b.brute(), brute_state, alert, mode, p);
             const int m = collide(a.pruned(), b.pruned(), pruned_state, alert, mode, q);
@@ -134,9 +160,7 @@ TEST(ShadowPruning, PrunedSearchReturnsTheBruteForceAnswerBitForBit) {
                 for (std::size_t k = 0; k < a.v.size(); ++k)
                     skipped_work += dot(a.normal[k], d) - a.offset[k] - b.inradius < -0.1 ? 1 : 0;
             }
-            ta += wa;
-            tb += wb;
-            rel += vel;
+            w.advance();
         }
     }
     EXPECT_GT(in_contact, compared / 10);
@@ -148,23 +172,16 @@ TEST(ShadowPruning, PrunedSearchReturnsTheBruteForceAnswerBitForBit) {
 // padding exactly; squares and rectangles exercise the padded vertices and edges).
 TEST(ShadowPruning, PaddedSearchReturnsTheBruteForceAnswerBitForBit) {
     std::mt19937_64 rng(20261216);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
     long long compared = 0, in_contact = 0, separated = 0;
     for (int walk = 0; walk < 400; ++walk) {
-        Body a = polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
-        Body b = polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
+        Walk w = random_walk(rng);
+        const Body &a = w.a, &b = w.b;
         const NormalMode mode = walk % 2 ? NormalMode::common : NormalMode::vertex_edge;
         const double alert = walk % 3 == 0 ? 0.01 : 0.0;
         const Vec2 origin = walk % 5 == 0 ? Vec2{1e4, -3e3} : Vec2{0.3, 0.2};
-        double ta = 2 * pi * u(rng), tb = 2 * pi * u(rng), wa = 0.02 * (u(rng) - 0.5),
-               wb = 0.02 * (u(rng) - 0.5);
-        const double reach = 4.0 * u(rng) + 2.0, dir = 2 * pi * u(rng);
-        Vec2 rel{reach * std::cos(dir), reach * std::sin(dir)};
-        const Vec2 vel = -(0.004 + 0.004 * u(rng)) * rel;
         ShadowState brute_state, padded_state;
         for (int step = 0; step < 400; ++step) {
-            a.place(origin, ta);
-            b.place(origin + rel, tb);
+            w.place(origin);
             ShadowPoint p[4], q[4];
             const int n = collide(a.brute(), b.brute(), brute_state, alert, mode, p);
             const int m = collide(a.padded(), b.padded(), padded_state, alert, mode, q);
@@ -178,9 +195,7 @@ TEST(ShadowPruning, PaddedSearchReturnsTheBruteForceAnswerBitForBit) {
             ++compared;
             in_contact += n > 0 ? 1 : 0;
             separated += brute_state.sep_body >= 0 ? 1 : 0;
-            ta += wa;
-            tb += wb;
-            rel += vel;
+            w.advance();
         }
     }
     EXPECT_GT(in_contact, compared / 10);
@@ -191,26 +206,19 @@ TEST(ShadowPruning, PaddedSearchReturnsTheBruteForceAnswerBitForBit) {
 // search, reading the padded one through its block only: still the brute-force answer.
 TEST(ShadowPruning, PaddedAgainstUnpaddedReturnsTheBruteForceAnswerBitForBit) {
     std::mt19937_64 rng(20261217);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
     std::vector<Vec2> octagon;
     for (int k = 0; k < 8; ++k)
         octagon.push_back({std::cos(2 * pi * k / 8 + 0.1), std::sin(2 * pi * k / 8 + 0.1)});
     long long compared = 0, in_contact = 0;
     for (int walk = 0; walk < 200; ++walk) {
-        Body a = polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
-        Body b(octagon);
+        Walk w = random_walk(rng, &octagon);
+        const Body &a = w.a, &b = w.b;
         const bool a_first = walk % 2 == 0;
         const NormalMode mode = walk % 4 < 2 ? NormalMode::common : NormalMode::vertex_edge;
         const double alert = walk % 3 == 0 ? 0.01 : 0.0;
-        double ta = 2 * pi * u(rng), tb = 2 * pi * u(rng), wa = 0.02 * (u(rng) - 0.5),
-               wb = 0.02 * (u(rng) - 0.5);
-        const double reach = 4.0 * u(rng) + 2.0, dir = 2 * pi * u(rng);
-        Vec2 rel{reach * std::cos(dir), reach * std::sin(dir)};
-        const Vec2 vel = -(0.004 + 0.004 * u(rng)) * rel;
         ShadowState brute_state, mixed_state;
         for (int step = 0; step < 400; ++step) {
-            a.place({0.3, 0.2}, ta);
-            b.place(Vec2{0.3, 0.2} + rel, tb);
+            w.place({0.3, 0.2});
             ShadowPoint p[4], q[4];
             const int n = a_first ? collide(a.brute(), b.brute(), brute_state, alert, mode, p)
                                   : collide(b.brute(), a.brute(), brute_state, alert, mode, p);
@@ -225,9 +233,7 @@ TEST(ShadowPruning, PaddedAgainstUnpaddedReturnsTheBruteForceAnswerBitForBit) {
             ASSERT_EQ(brute_state.ref_edge, mixed_state.ref_edge);
             ++compared;
             in_contact += n > 0 ? 1 : 0;
-            ta += wa;
-            tb += wb;
-            rel += vel;
+            w.advance();
         }
     }
     EXPECT_GT(in_contact, compared / 10);
@@ -246,25 +252,30 @@ struct ClockedWalk {
 
 ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
     std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
     ClockedWalk out;
     for (int walk = 0; walk < walks; ++walk) {
-        Body a = polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
-        Body b = polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
+        Walk w = random_walk(rng);
+        Body &a = w.a, &b = w.b;
         const NormalMode mode = walk % 2 ? NormalMode::common : NormalMode::vertex_edge;
         const double alert = walk % 3 == 0 ? 0.01 : 0.0;
         const Vec2 origin = walk % 5 == 0 ? Vec2{1e4, -3e3} : Vec2{0.3, 0.2};
         double ra = 0.0, rb = 0.0;
         for (Vec2 p : a.local) ra = std::max(ra, norm(p));
         for (Vec2 p : b.local) rb = std::max(rb, norm(p));
-        // Slow walks (quasi-static contacts: certificates last) and fast ones (they expire).
+        // Slow walks (quasi-static contacts: certificates last) start near touching; fast ones
+        // (certificates expire) as drawn.
         const double speed = walk % 4 == 0 ? 1.0 : walk % 4 == 1 ? 0.1 : 0.01;
-        double ta = 2 * pi * u(rng), tb = 2 * pi * u(rng);
-        const double wa = speed * 0.02 * (u(rng) - 0.5), wb = speed * 0.02 * (u(rng) - 0.5);
-        const double dir = 2 * pi * u(rng);
-        const double start = speed < 1.0 ? (0.9 + 0.3 * u(rng)) * (ra + rb) : 4.0 * u(rng) + 2.0;
-        Vec2 rel{start * std::cos(dir), start * std::sin(dir)};
-        const Vec2 vel = -speed * (0.004 + 0.004 * u(rng)) * rel;
+        if (speed < 1.0) {
+            const double drawn = norm(w.rel); // uniform in [2, 6)
+            const double scale = (0.9 + 0.3 * (drawn - 2.0) / 4.0) * (ra + rb) / drawn;
+            w.rel = scale * w.rel;
+            w.vel = scale * w.vel;
+        }
+        w.wa *= speed;
+        w.wb *= speed;
+        w.vel = speed * w.vel;
+        double &ta = w.ta, &tb = w.tb;
+        Vec2& rel = w.rel;
         ShadowState brute_state, clocked_state;
         ShadowCertificate certificate;
         double clock_a = 0.0, clock_b = 0.0, turn_a = 0.0, turn_b = 0.0;
@@ -273,8 +284,7 @@ ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
         const double arm = 4.0 * std::max(ra, rb) + alert;
         const int steps = speed < 1.0 ? 1500 : 400;
         for (int step = 0; step < steps; ++step) {
-            a.place(origin, ta);
-            b.place(origin + rel, tb);
+            w.place(origin);
             if (honest_clock) { // set_soa_clock's contract
                 clock_a += norm(a.c - last_a) + std::abs(ta - last_ta) * (ra + arm);
                 clock_b += norm(b.c - last_b) + std::abs(tb - last_tb) * (rb + arm);
@@ -310,9 +320,7 @@ ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
             }
             ++out.compared;
             out.in_contact += n > 0 ? 1 : 0;
-            ta += wa;
-            tb += wb;
-            rel += vel;
+            w.advance();
         }
     }
     return out;
