@@ -100,7 +100,12 @@ struct Walk {
     Body a, b;
     double ta = 0.0, tb = 0.0, wa = 0.0, wb = 0.0;
     Vec2 rel, vel;
-    void place(Vec2 origin) {
+    // Alternated with the walk's number: both normal variants, alert 0 and 0.01, and far
+    // coordinates (rounding margins must cover them).
+    NormalMode mode = NormalMode::vertex_edge;
+    double alert = 0.0;
+    Vec2 origin;
+    void place() {
         a.place(origin, ta);
         b.place(origin + rel, tb);
     }
@@ -111,12 +116,16 @@ struct Walk {
     }
 };
 
-Walk random_walk(std::mt19937_64& rng, const std::vector<Vec2>* fixed_b = nullptr) {
+Walk random_walk(std::mt19937_64& rng, int walk, const std::vector<Vec2>* fixed_b = nullptr) {
     std::uniform_real_distribution<double> u(0.0, 1.0);
     Body a = polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
     Body b = fixed_b != nullptr ? Body(*fixed_b)
                                 : polygon_of(static_cast<int>(u(rng) * 4), 1.0 + 2.0 * u(rng));
-    Walk w{std::move(a), std::move(b), 0.0, 0.0, 0.0, 0.0, {}, {}};
+    Walk w{
+        std::move(a), std::move(b), 0.0, 0.0, 0.0, 0.0, {}, {}, NormalMode::vertex_edge, 0.0, {}};
+    w.mode = walk % 2 ? NormalMode::common : NormalMode::vertex_edge;
+    w.alert = walk % 3 == 0 ? 0.01 : 0.0;
+    w.origin = walk % 5 == 0 ? Vec2{1e4, -3e3} : Vec2{0.3, 0.2};
     w.ta = 2 * pi * u(rng);
     w.tb = 2 * pi * u(rng);
     w.wa = 0.02 * (u(rng) - 0.5);
@@ -127,31 +136,32 @@ Walk random_walk(std::mt19937_64& rng, const std::vector<Vec2>* fixed_b = nullpt
     return w;
 }
 
+/// The same answer: as many points, each the same bit for bit, and the same cached axis and
+/// reference edge.
+bool same_answer(int n, const ShadowPoint* p, const ShadowState& s, int m, const ShadowPoint* q,
+                 const ShadowState& t) {
+    bool same = n == m && s.sep_body == t.sep_body && s.sep_edge == t.sep_edge &&
+                s.ref_body == t.ref_body && s.ref_edge == t.ref_edge;
+    for (int k = 0; same && k < n; ++k) same = same_point(p[k], q[k]);
+    return same;
+}
+
 } // namespace
 
 TEST(ShadowPruning, PrunedSearchReturnsTheBruteForceAnswerBitForBit) {
     std::mt19937_64 rng(20261215);
     long long compared = 0, in_contact = 0, skipped_work = 0;
     for (int walk = 0; walk < 400; ++walk) {
-        Walk w = random_walk(rng);
+        Walk w = random_walk(rng, walk);
         const Body &a = w.a, &b = w.b;
-        const NormalMode mode = walk % 2 ? NormalMode::common : NormalMode::vertex_edge;
-        const double alert = walk % 3 == 0 ? 0.01 : 0.0;
-        // Far coordinates too: the bound's rounding margin must cover them.
-        const Vec2 origin = walk % 5 == 0 ? Vec2{1e4, -3e3} : Vec2{0.3, 0.2};
         ShadowState brute_state, pruned_state;
         for (int step = 0; step < 400; ++step) {
-            w.place(origin);
+            w.place();
             ShadowPoint p[4], q[4];
-            const int n = collide(a.brute(), b.brute(), brute_state, alert, mode, p);
-            const int m = collide(a.pruned(), b.pruned(), pruned_state, alert, mode, q);
-            ASSERT_EQ(n, m) << "walk " << walk << " step " << step;
-            for (int k = 0; k < n; ++k)
-                ASSERT_TRUE(same_point(p[k], q[k])) << "walk " << walk << " step " << step;
-            ASSERT_EQ(brute_state.sep_body, pruned_state.sep_body);
-            ASSERT_EQ(brute_state.sep_edge, pruned_state.sep_edge);
-            ASSERT_EQ(brute_state.ref_body, pruned_state.ref_body);
-            ASSERT_EQ(brute_state.ref_edge, pruned_state.ref_edge);
+            const int n = collide(a.brute(), b.brute(), brute_state, w.alert, w.mode, p);
+            const int m = collide(a.pruned(), b.pruned(), pruned_state, w.alert, w.mode, q);
+            ASSERT_TRUE(same_answer(n, p, brute_state, m, q, pruned_state))
+                << "walk " << walk << " step " << step;
             ++compared;
             in_contact += n > 0 ? 1 : 0;
             // How much the bound prunes here (for the record: it must prune something).
@@ -174,24 +184,16 @@ TEST(ShadowPruning, PaddedSearchReturnsTheBruteForceAnswerBitForBit) {
     std::mt19937_64 rng(20261216);
     long long compared = 0, in_contact = 0, separated = 0;
     for (int walk = 0; walk < 400; ++walk) {
-        Walk w = random_walk(rng);
+        Walk w = random_walk(rng, walk);
         const Body &a = w.a, &b = w.b;
-        const NormalMode mode = walk % 2 ? NormalMode::common : NormalMode::vertex_edge;
-        const double alert = walk % 3 == 0 ? 0.01 : 0.0;
-        const Vec2 origin = walk % 5 == 0 ? Vec2{1e4, -3e3} : Vec2{0.3, 0.2};
         ShadowState brute_state, padded_state;
         for (int step = 0; step < 400; ++step) {
-            w.place(origin);
+            w.place();
             ShadowPoint p[4], q[4];
-            const int n = collide(a.brute(), b.brute(), brute_state, alert, mode, p);
-            const int m = collide(a.padded(), b.padded(), padded_state, alert, mode, q);
-            ASSERT_EQ(n, m) << "walk " << walk << " step " << step;
-            for (int k = 0; k < n; ++k)
-                ASSERT_TRUE(same_point(p[k], q[k])) << "walk " << walk << " step " << step;
-            ASSERT_EQ(brute_state.sep_body, padded_state.sep_body);
-            ASSERT_EQ(brute_state.sep_edge, padded_state.sep_edge);
-            ASSERT_EQ(brute_state.ref_body, padded_state.ref_body);
-            ASSERT_EQ(brute_state.ref_edge, padded_state.ref_edge);
+            const int n = collide(a.brute(), b.brute(), brute_state, w.alert, w.mode, p);
+            const int m = collide(a.padded(), b.padded(), padded_state, w.alert, w.mode, q);
+            ASSERT_TRUE(same_answer(n, p, brute_state, m, q, padded_state))
+                << "walk " << walk << " step " << step;
             ++compared;
             in_contact += n > 0 ? 1 : 0;
             separated += brute_state.sep_body >= 0 ? 1 : 0;
@@ -211,26 +213,23 @@ TEST(ShadowPruning, PaddedAgainstUnpaddedReturnsTheBruteForceAnswerBitForBit) {
         octagon.push_back({std::cos(2 * pi * k / 8 + 0.1), std::sin(2 * pi * k / 8 + 0.1)});
     long long compared = 0, in_contact = 0;
     for (int walk = 0; walk < 200; ++walk) {
-        Walk w = random_walk(rng, &octagon);
+        Walk w = random_walk(rng, walk, &octagon);
         const Body &a = w.a, &b = w.b;
         const bool a_first = walk % 2 == 0;
+        // Both variants for either order of the two polygons, near the origin.
         const NormalMode mode = walk % 4 < 2 ? NormalMode::common : NormalMode::vertex_edge;
-        const double alert = walk % 3 == 0 ? 0.01 : 0.0;
+        const double alert = w.alert;
+        w.origin = {0.3, 0.2};
         ShadowState brute_state, mixed_state;
         for (int step = 0; step < 400; ++step) {
-            w.place({0.3, 0.2});
+            w.place();
             ShadowPoint p[4], q[4];
             const int n = a_first ? collide(a.brute(), b.brute(), brute_state, alert, mode, p)
                                   : collide(b.brute(), a.brute(), brute_state, alert, mode, p);
             const int m = a_first ? collide(a.padded(), b.pruned(), mixed_state, alert, mode, q)
                                   : collide(b.pruned(), a.padded(), mixed_state, alert, mode, q);
-            ASSERT_EQ(n, m) << "walk " << walk << " step " << step;
-            for (int k = 0; k < n; ++k)
-                ASSERT_TRUE(same_point(p[k], q[k])) << "walk " << walk << " step " << step;
-            ASSERT_EQ(brute_state.sep_body, mixed_state.sep_body);
-            ASSERT_EQ(brute_state.sep_edge, mixed_state.sep_edge);
-            ASSERT_EQ(brute_state.ref_body, mixed_state.ref_body);
-            ASSERT_EQ(brute_state.ref_edge, mixed_state.ref_edge);
+            ASSERT_TRUE(same_answer(n, p, brute_state, m, q, mixed_state))
+                << "walk " << walk << " step " << step;
             ++compared;
             in_contact += n > 0 ? 1 : 0;
             w.advance();
@@ -254,11 +253,11 @@ ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
     std::mt19937_64 rng(seed);
     ClockedWalk out;
     for (int walk = 0; walk < walks; ++walk) {
-        Walk w = random_walk(rng);
+        Walk w = random_walk(rng, walk);
         Body &a = w.a, &b = w.b;
-        const NormalMode mode = walk % 2 ? NormalMode::common : NormalMode::vertex_edge;
-        const double alert = walk % 3 == 0 ? 0.01 : 0.0;
-        const Vec2 origin = walk % 5 == 0 ? Vec2{1e4, -3e3} : Vec2{0.3, 0.2};
+        const NormalMode mode = w.mode;
+        const double alert = w.alert;
+        const Vec2 origin = w.origin;
         double ra = 0.0, rb = 0.0;
         for (Vec2 p : a.local) ra = std::max(ra, norm(p));
         for (Vec2 p : b.local) rb = std::max(rb, norm(p));
@@ -284,7 +283,7 @@ ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
         const double arm = 4.0 * std::max(ra, rb) + alert;
         const int steps = speed < 1.0 ? 1500 : 400;
         for (int step = 0; step < steps; ++step) {
-            w.place(origin);
+            w.place();
             if (honest_clock) { // set_soa_clock's contract
                 clock_a += norm(a.c - last_a) + std::abs(ta - last_ta) * (ra + arm);
                 clock_b += norm(b.c - last_b) + std::abs(tb - last_tb) * (rb + arm);
@@ -304,12 +303,7 @@ ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
             const int n = collide(a.brute(), b.brute(), brute_state, alert, mode, p);
             const int m =
                 collide(a.padded(), b.padded(), clocked_state, alert, mode, q, -1.0, &certificate);
-            bool same = n == m && brute_state.sep_body == clocked_state.sep_body &&
-                        brute_state.sep_edge == clocked_state.sep_edge &&
-                        brute_state.ref_body == clocked_state.ref_body &&
-                        brute_state.ref_edge == clocked_state.ref_edge;
-            for (int k = 0; same && k < n; ++k) same = same_point(p[k], q[k]);
-            if (!same) {
+            if (!same_answer(n, p, brute_state, m, q, clocked_state)) {
                 if (honest_clock)
                     ADD_FAILURE() << "walk " << walk << " step " << step << ": " << n << " vs " << m
                                   << " points";
