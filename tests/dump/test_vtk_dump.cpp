@@ -7,6 +7,7 @@
 #include "styles/dump/vtk.h"
 #include "support/Scene.h"
 #include "support/TempDir.h"
+#include "support/VtkFiles.h"
 
 #include <gtest/gtest.h>
 
@@ -33,21 +34,6 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double pi = std::numbers::pi;
-
-VtkDump& add_vtk_dump(Scene& s, const std::string& args, const std::string& group = "all") {
-    auto dump = DumpRegistry::instance().get("vtk", "dump style")(s.sim, "d", group, words(args));
-    auto& ref = dynamic_cast<VtkDump&>(*dump);
-    s.sim.add_dump(std::move(dump));
-    return ref;
-}
-
-vtkSmartPointer<vtkPolyData> read(const fs::path& file) {
-    auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
-    reader->SetFileName(file.c_str());
-    reader->Update();
-    EXPECT_EQ(reader->GetErrorCode(), 0u) << file;
-    return reader->GetOutput();
-}
 
 /// The points of polygon or line cell c.
 std::vector<Vec2> cell_points(vtkPolyData& data, vtkCellArray& cells, vtkIdType c) {
@@ -103,13 +89,13 @@ TEST(VtkDumpOutline, CellAreasEqualGrainAreas) {
         s.grain(grains[k].shape, {5.0 + 5.0 * static_cast<double>(k), 20.0}, grains[k].size,
                 grains[k].angle);
     const int segments = 24;
-    VtkDump& dump = add_vtk_dump(s, "1 " + dir.file("a.*.vtp") +
-                                        " precision float64 segments 24 fields grains");
+    VtkDump& dump = add_vtk_dump(
+        s, "d", "1 " + dir.file("a.*.vtp") + " precision float64 segments 24 fields grains");
     s.sim.init();
     dump.write();
     dump.finish(); // the writer thread is done: the files are whole
 
-    auto data = read(dump.file_for_step(VtkDump::grains_block, 0));
+    auto data = read_vtp(dump.file_for_step(VtkDump::grains_block, 0));
     vtkCellArray* polys = data->GetPolys();
     ASSERT_EQ(polys->GetNumberOfCells(), static_cast<vtkIdType>(grains.size()));
     // Points: 4 + 4 + 3 vertices, `segments` per disc, the trimer's chords per copy.
@@ -183,12 +169,12 @@ TEST(VtkDumpOutline, LoopsOfASeparatedClumpAreBridgedIntoOneCell) {
     // Two members that do not touch: the outline has two loops, the cell one area.
     const int pair = s.sim.shapes.add_clump("apart", {{-2, 0}, {2, 0}}, {1.0, 0.5});
     s.grain(pair, {10, 10}, 1.0);
-    VtkDump& dump = add_vtk_dump(s, "1 " + dir.file("b.*.vtp") +
-                                        " precision float64 segments 16 fields grains");
+    VtkDump& dump = add_vtk_dump(
+        s, "d", "1 " + dir.file("b.*.vtp") + " precision float64 segments 16 fields grains");
     s.sim.init();
     dump.write();
     dump.finish();
-    auto data = read(dump.file_for_step(VtkDump::grains_block, 0));
+    auto data = read_vtp(dump.file_for_step(VtkDump::grains_block, 0));
     ASSERT_EQ(data->GetPolys()->GetNumberOfCells(), 1);
     const double expected = 8.0 * std::sin(2 * pi / 16) * (1.0 + 0.25);
     EXPECT_NEAR(signed_area(cell_points(*data, *data->GetPolys(), 0)), expected, 1e-12);
@@ -214,14 +200,14 @@ TEST(VtkDumpContacts, ForcesTypesAndEndpointsMatchTheContactTable) {
     TempDir dir;
     ContactScene scene;
     Scene& s = scene.s;
-    VtkDump& dump = add_vtk_dump(s, "1 " + dir.file("c.*.vtp") + " precision float64");
+    VtkDump& dump = add_vtk_dump(s, "d", "1 " + dir.file("c.*.vtp") + " precision float64");
     EXPECT_TRUE(dump.needs_contacts());
     s.setup(); // records the table: the dump asked for it
     ASSERT_EQ(s.sim.contacts.points.size(), 2u);
     dump.write();
     dump.finish();
 
-    auto c = read(dump.file_for_step(VtkDump::contacts_block, 0));
+    auto c = read_vtp(dump.file_for_step(VtkDump::contacts_block, 0));
     ASSERT_EQ(c->GetLines()->GetNumberOfCells(), 2);
     // Two points per line, each carrying its line's fn for the Tube filter.
     EXPECT_EQ(c->GetNumberOfPoints(), 4);
@@ -254,7 +240,7 @@ TEST(VtkDumpContacts, ForcesTypesAndEndpointsMatchTheContactTable) {
     }
     EXPECT_EQ(wall_cells, 1);
 
-    auto g = read(dump.file_for_step(VtkDump::grains_block, 0));
+    auto g = read_vtp(dump.file_for_step(VtkDump::grains_block, 0));
     ASSERT_EQ(g->GetPolys()->GetNumberOfCells(), 3);
     EXPECT_EQ(cell_value(*g, "contacts", 0), 1.0);
     EXPECT_EQ(cell_value(*g, "contacts", 1), 2.0);
@@ -264,7 +250,7 @@ TEST(VtkDumpContacts, ForcesTypesAndEndpointsMatchTheContactTable) {
     EXPECT_EQ(cell_value(*g, "angular_velocity", 2), 3.0);
     EXPECT_EQ(cell_value(*g, "rotation", 2), 0.0);
 
-    auto w = read(dump.file_for_step(VtkDump::walls_block, 0));
+    auto w = read_vtp(dump.file_for_step(VtkDump::walls_block, 0));
     ASSERT_EQ(w->GetLines()->GetNumberOfCells(), 4);
     for (vtkIdType k = 0; k < 4; ++k) {
         const int side = static_cast<int>(cell_value(*w, "side", k));
@@ -283,19 +269,19 @@ TEST(VtkDumpContacts, RotationSinceTheFirstSnapshotAndGroupSelection) {
     Scene& s = scene.s;
     s.group("moving", {2});
     VtkDump& dump =
-        add_vtk_dump(s, "1 " + dir.file("r.*.vtp") + " fields grains contacts", "moving");
+        add_vtk_dump(s, "d", "1 " + dir.file("r.*.vtp") + " fields grains contacts", "moving");
     s.setup();
     dump.write();
     dump.finish();
     s.step(100);
     dump.write();
     dump.finish();
-    auto g = read(dump.file_for_step(VtkDump::grains_block, 100));
+    auto g = read_vtp(dump.file_for_step(VtkDump::grains_block, 100));
     ASSERT_EQ(g->GetPolys()->GetNumberOfCells(), 1); // only the group
     EXPECT_EQ(cell_value(*g, "id", 0), 3.0);
     // A free disc turns at omega = 3 rad/s: 100 steps of 1e-5 s give 3e-3 rad (float32 data).
     EXPECT_NEAR(cell_value(*g, "rotation", 0), 3.0 * 100 * 1e-5, 1e-7);
-    auto c = read(dump.file_for_step(VtkDump::contacts_block, 100));
+    auto c = read_vtp(dump.file_for_step(VtkDump::contacts_block, 100));
     EXPECT_EQ(c->GetLines()->GetNumberOfCells(), 0); // the group's grain touches nothing
     EXPECT_FALSE(fs::exists(dump.file_for_step(VtkDump::walls_block, 100)));
 }
@@ -303,7 +289,7 @@ TEST(VtkDumpContacts, RotationSinceTheFirstSnapshotAndGroupSelection) {
 TEST(VtkDumpFiles, DefaultsAreFloat32ZlibAppendedRaw) {
     TempDir dir;
     ContactScene scene;
-    VtkDump& dump = add_vtk_dump(scene.s, "1 " + dir.file("f.*.vtp") + " pad 6");
+    VtkDump& dump = add_vtk_dump(scene.s, "d", "1 " + dir.file("f.*.vtp") + " pad 6");
     scene.s.setup();
     dump.write();
     dump.finish();
@@ -313,7 +299,7 @@ TEST(VtkDumpFiles, DefaultsAreFloat32ZlibAppendedRaw) {
     std::string head(400, '\0');
     in.read(head.data(), 400);
     EXPECT_NE(head.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos) << head;
-    auto g = read(file);
+    auto g = read_vtp(file);
     EXPECT_EQ(g->GetPoints()->GetDataType(), VTK_FLOAT);
     EXPECT_EQ(g->GetCellData()->GetArray("velocity")->GetDataType(), VTK_FLOAT);
     EXPECT_DOUBLE_EQ(g->GetFieldData()->GetArray("TimeValue")->GetComponent(0, 0), 0.0);
@@ -345,7 +331,7 @@ TEST(VtkDumpFiles, CollectionListsEverySnapshotAndStaysValidAfterEachDump) {
     TempDir dir;
     ContactScene scene;
     Scene& s = scene.s;
-    VtkDump& dump = add_vtk_dump(s, "1 " + dir.file("series/run.*.vtp"));
+    VtkDump& dump = add_vtk_dump(s, "d", "1 " + dir.file("series/run.*.vtp"));
     s.setup();
     const int dumps = 5, between = 20;
     for (int k = 0; k < dumps; ++k) {
@@ -366,7 +352,7 @@ TEST(VtkDumpFiles, CollectionListsEverySnapshotAndStaysValidAfterEachDump) {
                 EXPECT_NEAR(entries[m].first, m * between * 1e-5, 1e-15);
                 EXPECT_EQ(entries[m].second,
                           dump.file_for_step(block, m * between).filename().string());
-                auto data = read(pvd.parent_path() / entries[m].second);
+                auto data = read_vtp(pvd.parent_path() / entries[m].second);
                 EXPECT_NEAR(data->GetFieldData()->GetArray("TimeValue")->GetComponent(0, 0),
                             m * between * 1e-5, 1e-15);
             }
@@ -394,7 +380,7 @@ TEST(VtkDumpStrain, TrianglesCarryTheDeviatoricStrainOfAHomogeneousShear) {
     auto compute = ComputeRegistry::instance().get("s2", "compute style")(s.sim, "s2", "all", {});
     auto& s2 = dynamic_cast<S2Compute&>(*compute);
     s.sim.add_compute(std::move(compute));
-    VtkDump& dump = add_vtk_dump(s, "1 " + dir.file("s.*.vtp") + " s2 c_s2 precision float64");
+    VtkDump& dump = add_vtk_dump(s, "d", "1 " + dir.file("s.*.vtp") + " s2 c_s2 precision float64");
     EXPECT_TRUE(dump.writes(VtkDump::strain_block));
     s.sim.init();
     std::vector<Vec2> before = s.sim.grains.x;
@@ -404,7 +390,7 @@ TEST(VtkDumpStrain, TrianglesCarryTheDeviatoricStrainOfAHomogeneousShear) {
     ++s.sim.serial;
     dump.write();
     dump.finish();
-    auto data = read(dump.file_for_step(VtkDump::strain_block, 0));
+    auto data = read_vtp(dump.file_for_step(VtkDump::strain_block, 0));
     const auto triangles = static_cast<vtkIdType>(s2.triangles().size());
     ASSERT_GE(triangles, 32); // 25 points, 16 on the hull: 2 n - h - 2 = 32 for a Delaunay mesh
     EXPECT_EQ(data->GetPolys()->GetNumberOfCells(), triangles);
@@ -426,7 +412,7 @@ TEST(VtkDumpStrain, TrianglesCarryTheDeviatoricStrainOfAHomogeneousShear) {
 TEST(VtkDumpStrain, StrainWithoutAnS2ComputeIsAnInputError) {
     Scene s;
     s.box(0, 1, 0, 1);
-    VtkDump& dump = add_vtk_dump(s, "1 out.*.vtp fields grains strain");
+    VtkDump& dump = add_vtk_dump(s, "d", "1 out.*.vtp fields grains strain");
     EXPECT_THROW(s.sim.init(), InputError);
     dump.modify(words("s2 c_missing"));
     try {

@@ -10,6 +10,7 @@
 #include "support/Deck.h"
 #include "support/Scene.h"
 #include "support/TempDir.h"
+#include "support/VtkFiles.h"
 
 #include <gtest/gtest.h>
 
@@ -35,20 +36,6 @@ namespace granula::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-VtkDump& add_dump(Scene& s, const std::string& id, const std::string& args) {
-    auto dump = DumpRegistry::instance().get("vtk", "dump style")(s.sim, id, "all", words(args));
-    auto& ref = dynamic_cast<VtkDump&>(*dump);
-    s.sim.add_dump(std::move(dump));
-    return ref;
-}
-
-std::string bytes_of(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 /// The files listed by a collection, in order, as paths; fails the test when it does not parse.
 std::vector<fs::path> listed_files(const fs::path& pvd, std::vector<double>* times = nullptr) {
@@ -110,8 +97,8 @@ TEST(VtkDumpAsync, SameBytesAsWritingOnTheMainThread) {
     s.dt(1e-4);
     // Both dumps see the same state at the same steps; the background one is still writing
     // while the other builds and writes on this thread.
-    VtkDump& background = add_dump(s, "a", "1 " + dir.file("async/run.*.vtp") + " async yes");
-    VtkDump& foreground = add_dump(s, "s", "1 " + dir.file("sync/run.*.vtp") + " async no");
+    VtkDump& background = add_vtk_dump(s, "a", "1 " + dir.file("async/run.*.vtp") + " async yes");
+    VtkDump& foreground = add_vtk_dump(s, "s", "1 " + dir.file("sync/run.*.vtp") + " async no");
     s.setup();
     for (int k = 0; k < 4; ++k) {
         if (k > 0) s.step(15);
@@ -184,7 +171,7 @@ TEST(VtkDumpAsync, WriterFailureIsARunErrorOnTheMainThread) {
     s.integrator("verlet");
     s.dt(1e-4);
     const fs::path blocked = dir.path / "blocked";
-    VtkDump& dump = add_dump(s, "d", "1 " + (blocked / "run.*.vtp").string());
+    VtkDump& dump = add_vtk_dump(s, "d", "1 " + (blocked / "run.*.vtp").string());
     s.setup();
     dump.write();
     dump.finish();

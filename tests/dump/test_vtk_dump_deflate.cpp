@@ -7,6 +7,7 @@
 #include "styles/dump/vtk.h"
 #include "support/Scene.h"
 #include "support/TempDir.h"
+#include "support/VtkFiles.h"
 
 #include <gtest/gtest.h>
 
@@ -36,28 +37,6 @@ namespace granula::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-VtkDump& add_dump(Scene& s, const std::string& id, const std::string& args) {
-    auto dump = DumpRegistry::instance().get("vtk", "dump style")(s.sim, id, "all", words(args));
-    auto& ref = dynamic_cast<VtkDump&>(*dump);
-    s.sim.add_dump(std::move(dump));
-    return ref;
-}
-
-std::string bytes_of(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-vtkSmartPointer<vtkPolyData> read(const fs::path& file) {
-    auto reader = vtkSmartPointer<vtkXMLPolyDataReader>::New();
-    reader->SetFileName(file.c_str());
-    reader->Update();
-    EXPECT_EQ(reader->GetErrorCode(), 0u) << file;
-    return reader->GetOutput();
-}
 
 /// 400 discs and trimers on a grid, pressed into their neighbours, moving and turning: grain
 /// files of several 32 kB blocks (VTK's block size), hundreds of contacts, real-valued data that
@@ -106,7 +85,7 @@ void expect_same_arrays(vtkFieldData* a, vtkFieldData* b, const std::string& wha
 
 /// Points, cells and every point, cell and field array of two files, byte for byte.
 void expect_same_data(const fs::path& file, const fs::path& reference) {
-    auto a = read(file), b = read(reference);
+    auto a = read_vtp(file), b = read_vtp(reference);
     const std::string what = file.filename().string();
     ASSERT_GT(b->GetNumberOfCells(), 0) << what;
     expect_same_array(a->GetPoints()->GetData(), b->GetPoints()->GetData(), what + " points");
@@ -151,15 +130,15 @@ TEST(VtkDumpDeflate, StockReaderGetsTheUncompressedSnapshotBitForBit) {
     PackedScene scene;
     std::vector<VtkDump*> dumps;
     for (const char* mode : {"zlib", "zlib-classic", "off"})
-        dumps.push_back(&add_dump(scene.s, std::string("d_") + mode,
-                                  std::string("1 ") + dir.file(std::string(mode) + "/s.*.vtp") +
-                                      " point_velocity yes compression " + mode));
+        dumps.push_back(&add_vtk_dump(scene.s, std::string("d_") + mode,
+                                      std::string("1 ") + dir.file(std::string(mode) + "/s.*.vtp") +
+                                          " point_velocity yes compression " + mode));
     // float64 too: its mantissas compress differently from float32's.
     dumps.push_back(
-        &add_dump(scene.s, "d64", "1 " + dir.file("zlib64/s.*.vtp") + " precision float64"));
-    dumps.push_back(
-        &add_dump(scene.s, "d64off",
-                  "1 " + dir.file("off64/s.*.vtp") + " precision float64 " + "compression off"));
+        &add_vtk_dump(scene.s, "d64", "1 " + dir.file("zlib64/s.*.vtp") + " precision float64"));
+    dumps.push_back(&add_vtk_dump(scene.s, "d64off",
+                                  "1 " + dir.file("off64/s.*.vtp") + " precision float64 " +
+                                      "compression off"));
     scene.s.setup();
     ASSERT_GT(scene.s.sim.contacts.points.size(), 200u);
     scene.s.step(3);
@@ -195,9 +174,9 @@ TEST(VtkDumpDeflate, StockReaderGetsTheUncompressedSnapshotBitForBit) {
 TEST(VtkDumpDeflate, EveryBlockIsPlainZlibAndRestoresTheUncompressedBytes) {
     TempDir dir;
     PackedScene scene;
-    VtkDump& zlib = add_dump(scene.s, "z", "1 " + dir.file("z/s.*.vtp"));
-    VtkDump& off = add_dump(scene.s, "o", "1 " + dir.file("o/s.*.vtp") + " compression off");
-    VtkDump& best = add_dump(scene.s, "b", "1 " + dir.file("b/s.*.vtp") + " level 9");
+    VtkDump& zlib = add_vtk_dump(scene.s, "z", "1 " + dir.file("z/s.*.vtp"));
+    VtkDump& off = add_vtk_dump(scene.s, "o", "1 " + dir.file("o/s.*.vtp") + " compression off");
+    VtkDump& best = add_vtk_dump(scene.s, "b", "1 " + dir.file("b/s.*.vtp") + " level 9");
     scene.s.setup();
     for (VtkDump* d : {&zlib, &off, &best}) {
         d->write();
