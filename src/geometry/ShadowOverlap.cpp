@@ -1,5 +1,7 @@
 #include "geometry/ShadowOverlap.h"
 
+#include "geometry/CertifiedShadow.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -166,35 +168,13 @@ inline Axis pick_axis(const double s[soa_width], double alert) {
     return {s[k], k};
 }
 
-/// separation() of edge k of a against b (both padded), vectorised across b's vertices: the
-/// same products and sums, and their minimum (the least value whatever the order; only the sign
-/// of a zero minimum could differ, which no comparison sees).
-inline double separation_across(const double* a, int k, const double* b) {
-#if defined(__SSE2__)
-    static_assert(soa_width == 6);
-    const __m128d nx = _mm_set1_pd(a[2 * soa_width + k]), ny = _mm_set1_pd(a[3 * soa_width + k]);
-    const auto along = [&](int w) {
-        return _mm_add_pd(_mm_mul_pd(nx, _mm_loadu_pd(b + w)),
-                          _mm_mul_pd(ny, _mm_loadu_pd(b + soa_width + w)));
-    };
-    __m128d m = _mm_min_pd(_mm_min_pd(along(0), along(2)), along(4));
-    m = _mm_min_sd(m, _mm_unpackhi_pd(m, m));
-    return _mm_cvtsd_f64(m) - a[4 * soa_width + k];
-#else
-    const double nx = a[2 * soa_width + k], ny = a[3 * soa_width + k];
-    double m = nx * b[0] + ny * b[soa_width];
-    for (int w = 1; w < soa_width; ++w) m = std::min(m, nx * b[w] + ny * b[soa_width + w]);
-    return m - a[4 * soa_width + k];
-#endif
-}
-
 /// Certifies the search just done (ShadowCertificate): the largest separation s1 (edge `top`
 /// of the 12, i's edges then j's), the next largest edge as the second candidate, and the third
 /// largest s3. Each separation changes by at most the motion of the two grains, which their
 /// clocks add up, so while the clocks have advanced by less than (s1 - s3) / 2 no third edge
 /// can reach either candidate, and evaluating the two decides exactly.
-inline void certify(const double s[2 * soa_width], int top, double clock, const double* a,
-                    const double* b, ShadowCertificate& certificate) {
+inline void certify(const double s[2 * soa_width], int top, double clock, double alert,
+                    const double* a, const double* b, ShadowCertificate& certificate) {
     int second = -1;
     double s2 = -infinity;
     for (int k = 0; k < 2 * soa_width; ++k)
@@ -213,6 +193,9 @@ inline void certify(const double s[2 * soa_width], int top, double clock, const 
     certificate.candidate[0] = static_cast<std::int8_t>(top);
     certificate.candidate[1] = static_cast<std::int8_t>(second);
     certificate.expiry = clock + 0.5 * (s[top] - s3) - margin;
+    certificate.certify_reference(top, s[top], s2, clock, alert,
+                                  std::abs(a[0]) + std::abs(a[soa_width]) + std::abs(b[0]) +
+                                      std::abs(b[soa_width]));
 }
 
 inline int next(int k, int n) {
@@ -252,10 +235,12 @@ template <bool Padded>
             // Only the two candidates can hold the largest separation (ShadowCertificate):
             // their exact values decide as the full search would.
             const int c0 = certificate->candidate[0], c1 = certificate->candidate[1];
-            const double v0 = c0 < soa_width ? separation_across(pi.soa, c0, pj.soa)
-                                             : separation_across(pj.soa, c0 - soa_width, pi.soa);
-            const double v1 = c1 < soa_width ? separation_across(pi.soa, c1, pj.soa)
-                                             : separation_across(pj.soa, c1 - soa_width, pi.soa);
+            const double v0 = c0 < soa_width
+                                  ? shadow_block::separation_across(pi.soa, c0, pj.soa)
+                                  : shadow_block::separation_across(pj.soa, c0 - soa_width, pi.soa);
+            const double v1 = c1 < soa_width
+                                  ? shadow_block::separation_across(pi.soa, c1, pj.soa)
+                                  : shadow_block::separation_across(pj.soa, c1 - soa_width, pi.soa);
             certified = !(v0 > alert) && !(v1 > alert); // else the full search's first axis
             // The larger (the lower index of the 12 on equals: i's edges first, as the full
             // search); the other side gets none, which is below it, as every skipped edge is.
@@ -289,8 +274,8 @@ template <bool Padded>
             }
             aj = pick_axis(sj, alert);
             if (!(aj.s > alert) && certificate != nullptr)
-                certify(s12, ai.s >= aj.s ? ai.edge : soa_width + aj.edge, clock, pi.soa, pj.soa,
-                        *certificate);
+                certify(s12, ai.s >= aj.s ? ai.edge : soa_width + aj.edge, clock, alert, pi.soa,
+                        pj.soa, *certificate);
         }
     } else {
         if (watch_i >= 0) s_old = separation(pi, watch_i, pj);
@@ -469,9 +454,14 @@ template <bool Padded>
 int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, double alert,
             NormalMode mode, ShadowPoint out[4], double hysteresis,
             ShadowCertificate* certificate) {
-    return pi.soa != nullptr && pj.soa != nullptr
-               ? collide_pair<true>(pi, pj, state, alert, mode, out, hysteresis, certificate)
-               : collide_pair<false>(pi, pj, state, alert, mode, out, hysteresis, nullptr);
+    if (pi.soa == nullptr || pj.soa == nullptr)
+        return collide_pair<false>(pi, pj, state, alert, mode, out, hysteresis, nullptr);
+    if (certificate != nullptr) {
+        const int count =
+            collide_certified(pi.soa, pi.n, pj.soa, pj.n, state, *certificate, alert, mode, out);
+        if (count >= 0) return count;
+    }
+    return collide_pair<true>(pi, pj, state, alert, mode, out, hysteresis, certificate);
 }
 
 void pad_soa(double* out, int n) {

@@ -48,6 +48,8 @@
 #include "contact/ContactTable.h"
 #include "core/Vec2.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -143,12 +145,30 @@ struct ShadowCertificate {
     /// the two turn clocks are below incident_expiry it is still the most anti-parallel one.
     std::int8_t incident_of = -1;
     std::int8_t incident = 0;
+    /// The larger candidate (0-11) when the two were last evaluated: while the two clocks are
+    /// below reference_expiry (and expiry) it is still the larger, by a margin, and the pair is
+    /// not separated by more than alert, so neither candidate need be evaluated
+    /// (collide_certified, src/geometry/CertifiedShadow.h).
+    std::int8_t reference = -1;
     double expiry = -std::numeric_limits<double>::infinity();
     double incident_expiry = -std::numeric_limits<double>::infinity();
+    double reference_expiry = -std::numeric_limits<double>::infinity();
 
     void drop() {
         expiry = -std::numeric_limits<double>::infinity();
         incident_expiry = -std::numeric_limits<double>::infinity();
+        reference_expiry = -std::numeric_limits<double>::infinity();
+    }
+    /// Records the candidates' evaluation: `larger` (0-11) with separation s_larger, the other
+    /// with s_other (<= s_larger), both at the clocks' sum `clock`. Each separation moves by at
+    /// most the clocks' advance d, so `larger` stays the larger while d < (s_larger - s_other)/2
+    /// and stays within alert while d < alert - s_larger. `scale`: the coordinates' magnitude,
+    /// for the rounding margin (that of the candidates' expiry).
+    void certify_reference(int larger, double s_larger, double s_other, double clock, double alert,
+                           double scale) {
+        const double room = std::min(0.5 * (s_larger - s_other), alert - s_larger);
+        reference = static_cast<std::int8_t>(larger);
+        reference_expiry = clock + room - (1e-13 * (scale + std::abs(clock)) + 1e-9 * room);
     }
 };
 
