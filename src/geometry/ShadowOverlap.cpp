@@ -1,7 +1,5 @@
 #include "geometry/ShadowOverlap.h"
 
-#include "geometry/CertifiedShadow.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -168,6 +166,33 @@ inline Axis pick_axis(const double s[soa_width], double alert) {
     return {s[k], k};
 }
 
+/// separation() of edge k of a against b (both padded), vectorised across b's vertices: the
+/// same products and sums, and their minimum (the least value whatever the order; only the sign
+/// of a zero minimum could differ, which no comparison sees).
+inline double separation_across(const double* a, int k, const double* b) {
+#if defined(__SSE2__)
+    static_assert(soa_width == 6);
+    const __m128d nx = _mm_set1_pd(a[2 * soa_width + k]), ny = _mm_set1_pd(a[3 * soa_width + k]);
+    const auto along = [&](int w) {
+        return _mm_add_pd(_mm_mul_pd(nx, _mm_loadu_pd(b + w)),
+                          _mm_mul_pd(ny, _mm_loadu_pd(b + soa_width + w)));
+    };
+    __m128d m = _mm_min_pd(_mm_min_pd(along(0), along(2)), along(4));
+    m = _mm_min_sd(m, _mm_unpackhi_pd(m, m));
+    return _mm_cvtsd_f64(m) - a[4 * soa_width + k];
+#else
+    const double nx = a[2 * soa_width + k], ny = a[3 * soa_width + k];
+    double m = nx * b[0] + ny * b[soa_width];
+    for (int w = 1; w < soa_width; ++w) m = std::min(m, nx * b[w] + ny * b[soa_width + w]);
+    return m - a[4 * soa_width + k];
+#endif
+}
+
+/// The magnitude of two padded polygons' coordinates (rounding margins of the certificates).
+inline double coordinate_scale(const double* a, const double* b) {
+    return std::abs(a[0]) + std::abs(a[soa_width]) + std::abs(b[0]) + std::abs(b[soa_width]);
+}
+
 /// Certifies the search just done (ShadowCertificate): the largest separation s1 (edge `top`
 /// of the 12, i's edges then j's), the next largest edge as the second candidate, and the third
 /// largest s3. Each separation changes by at most the motion of the two grains, which their
@@ -187,15 +212,11 @@ inline void certify(const double s[2 * soa_width], int top, double clock, double
         if (k != top && k != second) s3 = std::max(s3, s[k]);
     if (second < 0 || !(s[top] > s3)) return;
     // Rounding of the separations (a few ulp of the coordinates) and of the clocks.
-    const double margin = 1e-13 * (std::abs(a[0]) + std::abs(a[soa_width]) + std::abs(b[0]) +
-                                   std::abs(b[soa_width]) + std::abs(clock)) +
-                          1e-9 * (s[top] - s3);
+    const double margin = 1e-13 * (coordinate_scale(a, b) + std::abs(clock)) + 1e-9 * (s[top] - s3);
     certificate.candidate[0] = static_cast<std::int8_t>(top);
     certificate.candidate[1] = static_cast<std::int8_t>(second);
     certificate.expiry = clock + 0.5 * (s[top] - s3) - margin;
-    certificate.certify_reference(top, s[top], s2, clock, alert,
-                                  std::abs(a[0]) + std::abs(a[soa_width]) + std::abs(b[0]) +
-                                      std::abs(b[soa_width]));
+    certificate.certify_reference(top, s[top], s2, clock, alert, coordinate_scale(a, b));
 }
 
 inline int next(int k, int n) {
@@ -227,20 +248,29 @@ template <bool Padded>
     const int watch_i = state.ref_body == 0 && state.ref_edge < pi.n ? state.ref_edge : -1;
     const int watch_j = state.ref_body == 1 && state.ref_edge < pj.n ? state.ref_edge : -1;
     Axis ai, aj;
+    bool reference_certified = false; // then s_best below is a placeholder
     if constexpr (Padded) {
         const double clock = pi.soa[soa_clock] + pj.soa[soa_clock];
         // False without clocks (NaN), without a certificate, or past its expiry.
         bool certified = certificate != nullptr && clock < certificate->expiry;
-        if (certified) {
+        const int ref_id = state.ref_body * soa_width + state.ref_edge; // < 0: none
+        if (certified && state.ref_body >= 0 && clock < certificate->reference_expiry &&
+            certificate->reference == ref_id) {
+            // Last step's reference edge is still the larger candidate and within alert
+            // (ShadowCertificate::reference): the answer needs neither value. What stands for
+            // the separation below is a placeholder within alert, which only the reference
+            // edge's choice reads; the deep fallback, which needs the value, evaluates it.
+            reference_certified = true;
+            ai = ref_id < soa_width ? Axis{alert, ref_id} : Axis{};
+            aj = ref_id < soa_width ? Axis{} : Axis{alert, ref_id - soa_width};
+        } else if (certified) {
             // Only the two candidates can hold the largest separation (ShadowCertificate):
             // their exact values decide as the full search would.
             const int c0 = certificate->candidate[0], c1 = certificate->candidate[1];
-            const double v0 = c0 < soa_width
-                                  ? shadow_block::separation_across(pi.soa, c0, pj.soa)
-                                  : shadow_block::separation_across(pj.soa, c0 - soa_width, pi.soa);
-            const double v1 = c1 < soa_width
-                                  ? shadow_block::separation_across(pi.soa, c1, pj.soa)
-                                  : shadow_block::separation_across(pj.soa, c1 - soa_width, pi.soa);
+            const double v0 = c0 < soa_width ? separation_across(pi.soa, c0, pj.soa)
+                                             : separation_across(pj.soa, c0 - soa_width, pi.soa);
+            const double v1 = c1 < soa_width ? separation_across(pi.soa, c1, pj.soa)
+                                             : separation_across(pj.soa, c1 - soa_width, pi.soa);
             certified = !(v0 > alert) && !(v1 > alert); // else the full search's first axis
             // The larger (the lower index of the 12 on equals: i's edges first, as the full
             // search); the other side gets none, which is below it, as every skipped edge is.
@@ -249,6 +279,9 @@ template <bool Padded>
             const double vb = second ? v1 : v0;
             ai = cb < soa_width ? Axis{vb, cb} : Axis{};
             aj = cb < soa_width ? Axis{} : Axis{vb, cb - soa_width};
+            if (certified)
+                certificate->certify_reference(cb, vb, second ? v0 : v1, clock, alert,
+                                               coordinate_scale(pi.soa, pj.soa));
             const int watch = watch_i >= 0 ? watch_i : watch_j >= 0 ? soa_width + watch_j : -1;
             if (watch >= 0)
                 s_old = watch == c0    ? v0
@@ -299,7 +332,7 @@ template <bool Padded>
         return 0;
     }
     state.sep_body = -1;
-    const double s_best = std::max(ai.s, aj.s);
+    double s_best = std::max(ai.s, aj.s);
 
     // 2. Reference edge, with hysteresis: keep last step's unless clearly worse.
     int rb = ai.s >= aj.s ? 0 : 1;
@@ -429,6 +462,9 @@ template <bool Padded>
 
     // 6. Fallback: SAT found penetration but no end penetrates (deep overlap, or the incident
     //    edge's shadow misses the reference edge). One point at I's deepest vertex along n.
+    if (positive == 0 && reference_certified) // the true value: the reference edge's
+        s_best =
+            rb == 0 ? separation_across(pi.soa, rk, pj.soa) : separation_across(pj.soa, rk, pi.soa);
     if (s_best < 0.0 && positive == 0) {
         int deepest = 0;
         double hmax = -infinity;
@@ -454,14 +490,9 @@ template <bool Padded>
 int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, double alert,
             NormalMode mode, ShadowPoint out[4], double hysteresis,
             ShadowCertificate* certificate) {
-    if (pi.soa == nullptr || pj.soa == nullptr)
-        return collide_pair<false>(pi, pj, state, alert, mode, out, hysteresis, nullptr);
-    if (certificate != nullptr) {
-        const int count =
-            collide_certified(pi.soa, pi.n, pj.soa, pj.n, state, *certificate, alert, mode, out);
-        if (count >= 0) return count;
-    }
-    return collide_pair<true>(pi, pj, state, alert, mode, out, hysteresis, certificate);
+    return pi.soa != nullptr && pj.soa != nullptr
+               ? collide_pair<true>(pi, pj, state, alert, mode, out, hysteresis, certificate)
+               : collide_pair<false>(pi, pj, state, alert, mode, out, hysteresis, nullptr);
 }
 
 void pad_soa(double* out, int n) {

@@ -336,3 +336,41 @@ TEST(ShadowPruning, AClockThatDoesNotAdvanceIsCaught) {
     const ClockedWalk w = walk_with_clocks(20261218, 400, false);
     EXPECT_GT(w.mismatches, 0);
 }
+
+// The reference certificate (ShadowCertificate::reference) spares the search the separations,
+// and the value of the reference edge's stands in as a placeholder within alert; the deep
+// fallback (no penetrating end, SAT penetration) needs the true value. Forced here as in
+// ShadowOverlap.FallbackGivesTheDeepestVertex: a small square beside a hexagon, with a reference
+// edge of the hexagon that the square's shadow misses, kept by the hysteresis in the full search
+// and by a certificate (made by hand: it claims that edge) in the certified one. Both must give
+// the same fallback point.
+TEST(ShadowPruning, AReferenceCertifiedPairStillGetsItsFallbackPoint) {
+    Body i = polygon_of(1, 1.0), j = polygon_of(2, 0.2);
+    int fallbacks = 0;
+    for (int step = 0; step < 72; ++step)
+        for (int edge = 0; edge < 6; ++edge) {
+            const double dir = 2 * pi * step / 72.0;
+            i.place({0.3, 0.2}, 0.0);
+            j.place(Vec2{0.3, 0.2} + 0.8 * Vec2{std::cos(dir), std::sin(dir)}, 0.1 * step);
+            set_soa_clock(i.soa.data(), 0.0, 0.0);
+            set_soa_clock(j.soa.data(), 0.0, 0.0);
+            ShadowState full, certified;
+            full.ref_body = certified.ref_body = 0;
+            full.ref_edge = certified.ref_edge = static_cast<std::int16_t>(edge);
+            ShadowPoint p[4], q[4];
+            const int n =
+                collide(i.padded(), j.padded(), full, 0.0, NormalMode::vertex_edge, p, 1e9);
+            if (n != 1 || !p[0].fallback) continue;
+            ++fallbacks;
+            ShadowCertificate c;
+            c.candidate[0] = static_cast<std::int8_t>(edge);
+            c.candidate[1] = static_cast<std::int8_t>((edge + 3) % 6);
+            c.expiry = c.reference_expiry = std::numeric_limits<double>::infinity();
+            c.reference = static_cast<std::int8_t>(edge);
+            const int m = collide(i.padded(), j.padded(), certified, 0.0, NormalMode::vertex_edge,
+                                  q, 1e9, &c);
+            EXPECT_TRUE(same_answer(n, p, full, m, q, certified))
+                << "direction " << step << ", edge " << edge << ": " << n << " vs " << m;
+        }
+    EXPECT_GT(fallbacks, 10); // the case is really reached
+}
