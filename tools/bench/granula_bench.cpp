@@ -10,6 +10,8 @@
 //            --replicate R  discs: tile the periodic packing R x R (scaling: R = 4 is 80,000)
 //            --as-clumps discs through the general clump kernel (what the disc path saves)
 //            --normal edge|common  hex: the polygon force direction (default edge)
+//            --narrow    hex: time the narrow phase alone on the warmed-up scene, frozen
+//                        (time_narrow_phase: full search, certified, reference certified)
 // Prints one line per repeat and a final median line, in wall-clock and in process CPU time:
 // CPU time is what to compare on a shared machine (other processes do not inflate it). Walls
 // replace the periodic sides: they sit just outside the packing, fixed.
@@ -207,6 +209,74 @@ ContactCount count_contacts(Simulation& sim) {
     return c;
 }
 
+/// hex --narrow: the narrow phase alone (collide), on the scene's neighbour pairs as they are
+/// after the warm-up, frozen: every pair is searched `steps` times per repeat from the state it
+/// had, in list order, in three modes: the full search (no certificate), certified with the
+/// candidates evaluated (the reference certificate spent before each call), and certified with
+/// the reference certificate too (ShadowCertificate). Clocks stay at 0: certificates hold.
+/// Prints ns per pair (all neighbour pairs, as the pair loop visits them).
+void time_narrow_phase(Simulation& sim, long long steps, int repeats) {
+    const Grains& g = sim.grains;
+    const Shapes& shapes = sim.shapes;
+    const NeighborList& nl = sim.neighbors;
+    const std::size_t n = g.count();
+    std::vector<double> blocks(n * soa_stride);
+    std::vector<int> vertices(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const ShapeInfo& s = shapes[g.shape[i]];
+        if (s.count > soa_width) throw InputError("--narrow: polygons of at most 6 vertices");
+        const double c = std::cos(g.theta[i]), sn = std::sin(g.theta[i]);
+        double* block = &blocks[i * soa_stride];
+        for (int k = 0; k < s.count; ++k)
+            set_soa_edge(block, k, g.x[i] + g.size[i] * rotate(shapes.vertex[s.first + k], c, sn),
+                         rotate(shapes.edge_normal[s.first + k], c, sn),
+                         g.size[i] * shapes.edge_length[s.first + k]);
+        pad_soa(block, s.count);
+        set_soa_clock(block, 0.0, 0.0);
+        vertices[i] = s.count;
+    }
+    const auto view = [&](std::size_t i) {
+        return PolygonView{nullptr, nullptr, nullptr, vertices[i],
+                           g.x[i],  nullptr, 0.0,     &blocks[i * soa_stride]};
+    };
+    const std::size_t pairs = nl.pair_count();
+    std::vector<ShadowState> start(pairs);
+    std::vector<ShadowCertificate> start_certificate(pairs);
+    ShadowPoint out[4];
+    for (int pass = 0; pass < 2; ++pass) // settle the states, then certify
+        for (std::size_t i = 0; i < n; ++i)
+            for (int p = nl.first[i]; p < nl.first[i + 1]; ++p)
+                collide(view(i), view(static_cast<std::size_t>(nl.partner[p])), start[p], 0.0,
+                        NormalMode::vertex_edge, out, -1.0, &start_certificate[p]);
+    const char* names[3] = {"full search", "certified, candidates evaluated",
+                            "certified, reference certified"};
+    for (int mode = 0; mode < 3; ++mode) {
+        std::vector<double> ns;
+        long long sink = 0;
+        for (int r = 0; r < repeats; ++r) {
+            std::vector<ShadowState> state = start;
+            std::vector<ShadowCertificate> certificate = start_certificate;
+            const double c0 = cpu_seconds();
+            for (long long step = 0; step < steps; ++step)
+                for (std::size_t i = 0; i < n; ++i)
+                    for (int p = nl.first[i]; p < nl.first[i + 1]; ++p) {
+                        ShadowCertificate* cert = mode == 0 ? nullptr : &certificate[p];
+                        if (mode == 1)
+                            cert->reference_expiry = -std::numeric_limits<double>::infinity();
+                        sink += collide(view(i), view(static_cast<std::size_t>(nl.partner[p])),
+                                        state[p], 0.0, NormalMode::vertex_edge, out, -1.0, cert);
+                    }
+            ns.push_back(1e9 * (cpu_seconds() - c0) /
+                         (static_cast<double>(steps) * static_cast<double>(pairs)));
+        }
+        std::sort(ns.begin(), ns.end());
+        std::cout << fmt::format("narrow phase, {}: {:.1f} ns per neighbour pair (median of {}; "
+                                 "{} pairs, {} points per pass)\n",
+                                 names[mode], ns[ns.size() / 2], repeats, pairs,
+                                 sink / std::max(1LL, steps * repeats));
+    }
+}
+
 } // namespace
 
 int main(int argc, char** argv) try {
@@ -218,7 +288,7 @@ int main(int argc, char** argv) try {
     const std::string file = argv[2];
     std::vector<std::string> positional;
     double mu = 0.5;
-    bool record = false, as_clumps = false;
+    bool record = false, as_clumps = false, narrow = false;
     std::string normal = "edge";
     int replicate = 1; // discs: tile the periodic packing R x R times (LAMMPS's replicate)
     for (int a = 3; a < argc; ++a) {
@@ -229,6 +299,8 @@ int main(int argc, char** argv) try {
             record = true;
         else if (arg == "--replicate" && a + 1 < argc)
             replicate = std::atoi(argv[++a]);
+        else if (arg == "--narrow")
+            narrow = true;
         else if (arg == "--as-clumps")
             as_clumps = true;
         else if (arg == "--normal" && a + 1 < argc)
@@ -289,6 +361,11 @@ int main(int argc, char** argv) try {
     }
     if (record) sim.add_compute(std::make_unique<ContactRecorder>(sim));
     sim.run(2000, true, false); // warm-up: springs formed, caches warm
+    if (narrow) {
+        if (kind != "hex") throw InputError("--narrow is for the hex scene");
+        time_narrow_phase(sim, steps, repeats);
+        return 0;
+    }
     std::vector<double> wall_ns, cpu_ns;
     const double grain_steps = static_cast<double>(steps) * static_cast<double>(sim.grains.count());
     for (int r = 0; r < repeats; ++r) {
