@@ -101,6 +101,20 @@ public:
         ++size_;
     }
 
+    /// The common case of append, for a pair whose springs this step all fit in the record:
+    /// spring `rank` (< inline_springs, in point order, after clear_springs), then end_inline
+    /// with their count. The same record as append gives, without a count to test per spring.
+    [[gnu::always_inline]] static void set_inline(Record& r, int rank, std::uint32_t feature,
+                                                  double xi, Vec2 body_point) {
+        r.feature[rank] = feature;
+        r.xi[rank] = xi;
+        r.body_point[rank] = body_point;
+    }
+    void end_inline(Record& r, int count) {
+        r.springs = static_cast<std::uint8_t>(count);
+        size_ += static_cast<std::size_t>(count);
+    }
+
     /// Drops every spring, keeps the narrow phase's state (friction switched off).
     void drop_springs() {
         for (Record& r : records_) r.springs = 0;

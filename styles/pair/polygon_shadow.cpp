@@ -104,6 +104,19 @@ void write_spring(BinaryWriter& w, int tag_i, int tag_j, const Spring& s) {
     w.value(s.body_point.y);
 }
 
+/// The body-frame edges of a shape of soa_width vertices, laid out as write_full_block reads them.
+ShapeBlock body_block(const Shapes& shapes, const ShapeInfo& s) {
+    ShapeBlock b;
+    for (int k = 0; k < soa_width; ++k) {
+        b.vx[k] = shapes.vertex[s.first + k].x;
+        b.vy[k] = shapes.vertex[s.first + k].y;
+        b.nx[k] = shapes.edge_normal[s.first + k].x;
+        b.ny[k] = shapes.edge_normal[s.first + k].y;
+        b.length[k] = shapes.edge_length[s.first + k];
+    }
+    return b;
+}
+
 void write_shadow_state(BinaryWriter& w, int tag_i, int tag_j, const ShadowState& s) {
     w.value(tag_i);
     w.value(tag_j);
@@ -195,8 +208,15 @@ void PolygonShadowPair::size_buffers() {
     offset_.resize(vertex_first_[n]);
     inradius_.resize(n);
     bound_.resize(n);
-    match_tol_.resize(n);
-    rotation_.resize(n);
+    shape_block_.assign(shapes.count(), ShapeBlock{});
+    shortest_edge_.assign(shapes.count(), 1e300);
+    for (std::size_t t = 0; t < shapes.count(); ++t) {
+        const ShapeInfo& s = shapes[t];
+        if (s.kind != ShapeKind::polygon) continue;
+        for (int k = 0; k < s.count; ++k)
+            shortest_edge_[t] = std::min(shortest_edge_[t], shapes.edge_length[s.first + k]);
+        if (s.count == soa_width) shape_block_[t] = body_block(shapes, s);
+    }
     soa_.resize(n);
     // Motion clocks restart (positions may have been set between runs): no certificate of a
     // narrow phase done before survives.
@@ -222,68 +242,84 @@ std::size_t PolygonShadowPair::certified_pairs() const {
     return count;
 }
 
-void PolygonShadowPair::advance_clocks() {
+inline void PolygonShadowPair::advance_clock(std::size_t i, double rho, double arm) {
     const Grains& g = sim_.grains;
-    const Shapes& shapes = sim_.shapes;
-    const std::size_t n = g.count();
-    double rmax = 0.0;
-    for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, bound_[i]);
-    // The farthest a vertex of a partner can be from an edge of the grain: both within their
-    // bounding circles plus alert (pairs beyond are skipped, and lose their certificate).
-    const double arm = 4.0 * std::max(rmax, clock_rmax_) + alert_;
-    clock_rmax_ = rmax;
-    for (std::size_t i = 0; i < n; ++i) {
-        const ShapeInfo& s = shapes[g.shape[i]];
-        if (s.count > soa_width) continue;
-        const double r = std::max(bound_[i], clock_size_[i] * s.bounding_radius);
-        const double moved = norm(g.x[i] - clock_x_[i]) +
-                             std::abs(g.theta[i] - clock_theta_[i]) * (r + arm) +
-                             std::abs(g.size[i] - clock_size_[i]) * s.bounding_radius;
-        clock_[i] += moved * (1.0 + 1e-12); // rounding of the bound itself
-        turn_[i] += std::abs(g.theta[i] - clock_theta_[i]) * (1.0 + 1e-12);
-        clock_x_[i] = g.x[i];
-        clock_theta_[i] = g.theta[i];
-        clock_size_[i] = g.size[i];
-        set_soa_clock(soa_[i].value, clock_[i], turn_[i]);
-    }
+    const double r = std::max(bound_[i], clock_size_[i] * rho);
+    const double moved = norm(g.x[i] - clock_x_[i]) +
+                         std::abs(g.theta[i] - clock_theta_[i]) * (r + arm) +
+                         std::abs(g.size[i] - clock_size_[i]) * rho;
+    clock_[i] += moved * (1.0 + 1e-12); // rounding of the bound itself
+    turn_[i] += std::abs(g.theta[i] - clock_theta_[i]) * (1.0 + 1e-12);
+    clock_x_[i] = g.x[i];
+    clock_theta_[i] = g.theta[i];
+    clock_size_[i] = g.size[i];
+    set_soa_clock(soa_[i].value, clock_[i], turn_[i]);
 }
+
+namespace {
+
+/// The world-frame edges of a full padded block (a hexagon's) from its shape's body-frame block:
+/// what set_soa_edge(block, k, x + scale rotate(vertex), rotate(normal), scale length) writes,
+/// the same operations in the same order, as loops of fixed length that the compiler turns into
+/// two edges per SSE2 instruction.
+void write_full_block(const ShapeBlock& b, Vec2 x, double c, double sn, double scale,
+                      double* __restrict out) {
+    double* __restrict vx = out;
+    double* __restrict vy = out + soa_width;
+    double* __restrict nx = out + 2 * soa_width;
+    double* __restrict ny = out + 3 * soa_width;
+    double* __restrict offset = out + 4 * soa_width;
+    double* __restrict length = out + 5 * soa_width;
+    for (int k = 0; k < soa_width; ++k) vx[k] = x.x + scale * (c * b.vx[k] - sn * b.vy[k]);
+    for (int k = 0; k < soa_width; ++k) vy[k] = x.y + scale * (sn * b.vx[k] + c * b.vy[k]);
+    for (int k = 0; k < soa_width; ++k) nx[k] = c * b.nx[k] - sn * b.ny[k];
+    for (int k = 0; k < soa_width; ++k) ny[k] = sn * b.nx[k] + c * b.ny[k];
+    for (int k = 0; k < soa_width; ++k) offset[k] = nx[k] * vx[k] + ny[k] * vy[k];
+    for (int k = 0; k < soa_width; ++k) length[k] = scale * b.length[k];
+}
+
+} // namespace
 
 void PolygonShadowPair::refresh_polygons() {
     const Grains& g = sim_.grains;
     const Shapes& shapes = sim_.shapes;
     const std::size_t n = g.count();
     cos_sin(g.theta, cos_, sin_);
+    // The bounds first: the motion clocks' arm takes the largest of this step and the last.
+    double rmax = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        bound_[i] = g.size[i] * shapes[g.shape[i]].bounding_radius;
+        rmax = std::max(rmax, bound_[i]);
+    }
+    // The farthest a vertex of a partner can be from an edge of the grain: both within their
+    // bounding circles plus alert (pairs beyond are skipped, and lose their certificate).
+    const double arm = 4.0 * std::max(rmax, clock_rmax_) + alert_;
+    // Without certificates nothing reads the clocks: they stand still.
+    const bool clocks = certify_;
+    if (clocks) clock_rmax_ = rmax;
     for (std::size_t i = 0; i < n; ++i) {
         const ShapeInfo& s = shapes[g.shape[i]];
         const double c = cos_[i], sn = sin_[i], scale = g.size[i];
-        rotation_[i] = {c, sn};
-        bound_[i] = scale * s.bounding_radius;
-        double shortest = 1e300, inradius = 1e300;
         if (s.count <= soa_width) {
             // Straight into the padded block, which is all the narrow phase and the walls read
             // of such a grain (the arrays below stay unwritten for it).
             double* block = soa_[i].value;
-            auto write_edges = [&](int count) {
-                for (int k = 0; k < count; ++k) {
-                    const double len = scale * shapes.edge_length[s.first + k];
+            if (s.count == soa_width) {
+                // No padding but the tail, which only pad_soa writes, always to zero (and
+                // resize zeroed).
+                write_full_block(shape_block_[g.shape[i]], g.x[i], c, sn, scale, block);
+            } else {
+                for (int k = 0; k < s.count; ++k)
                     set_soa_edge(block, k,
                                  g.x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn),
-                                 rotate(shapes.edge_normal[s.first + k], c, sn), len);
-                    shortest = std::min(shortest, len);
-                }
-            };
-            // A full block (hexagons) has a loop of fixed length, unrolled, and no padding but
-            // the tail, which only pad_soa writes, always to zero (and resize zeroed); its
-            // motion clock is advance_clocks' (without certificates nothing reads it).
-            if (s.count == soa_width) {
-                write_edges(soa_width);
-            } else {
-                write_edges(s.count);
+                                 rotate(shapes.edge_normal[s.first + k], c, sn),
+                                 scale * shapes.edge_length[s.first + k]);
                 pad_soa(block, s.count);
             }
-            match_tol_[i] = 0.05 * shortest;
+            if (clocks) advance_clock(i, s.bounding_radius, arm);
             continue;
         }
+        double inradius = 1e300;
         int v = vertex_first_[i];
         for (int k = 0; k < s.count; ++k, ++v) {
             vertex_[v] = g.x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn);
@@ -292,12 +328,17 @@ void PolygonShadowPair::refresh_polygons() {
             // From the world-frame values, so that the bound is consistent with the separations
             // the narrow phase computes from them.
             offset_[v] = dot(normal_[v], vertex_[v] - g.x[i]);
-            shortest = std::min(shortest, length_[v]);
             inradius = std::min(inradius, offset_[v]);
         }
-        match_tol_[i] = 0.05 * shortest;
         inradius_[i] = inradius;
     }
+}
+
+double PolygonShadowPair::match_tolerance(int i) const {
+    // The shortest edge of the shape times the size is the shortest of the scaled edges (scaling
+    // by a positive factor keeps the order, rounding included).
+    const Grains& g = sim_.grains;
+    return 0.05 * (g.size[i] * shortest_edge_[g.shape[i]]);
 }
 
 inline PolygonView PolygonShadowPair::view(int i) const {
@@ -318,117 +359,169 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
     const int n = static_cast<int>(g.count());
     auto& table = sim_.contacts.points;
     double max_overlap = max_overlap_;
+    long long deep_contacts = 0;
     ContactLaw point_law = law;
     ShadowPoint pts[4];
     Vec2 body[4];
     double xi[4] = {0.0, 0.0, 0.0, 0.0};
+    // What the loop reads of the style, in locals: collide() is an opaque call, after which the
+    // compiler would reload every member and vector base pointer of the style.
+    const double alert = alert_, hysteresis = hysteresis_;
+    const NormalMode mode = mode_;
+    const double* const bound = bound_.data();
+    const double* const damping = pair_damping_.data();
+    ShadowCertificate* const certificates = certify_ ? certificates_.data() : nullptr;
+    const SoaBlock* const soa = soa_.data();
+    const int* const vertex_first = vertex_first_.data();
 
-    // The points of pair p (i, j) that collide() wrote to pts; Points > 0 is their count.
-    int i = 0, j = 0, p = 0;
-    double gn = 0.0;
-    PolygonPairHistory::Record* rec = nullptr;
-    auto pair_points = [&]<int Points>(int count) {
+    // The points of pair p (i, j) that collide() wrote to pts; Points > 0 is their count. The
+    // grains' forces and torques are read once and written once per pair: in registers each point
+    // adds its share in the order the points come, so the sums are those of one update per point.
+    auto pair_points = [&]<int Points>(int count, int i, int j, std::size_t p, double gn,
+                                       PolygonPairHistory::Record& rec) {
         if constexpr (Points > 0) count = Points;
         int active = 0;
         for (int k = 0; k < count; ++k) active += pts[k].h > 0.0 ? 1 : 0;
         if (active == 0) {
-            if constexpr (Friction) PolygonPairHistory::clear_springs(*rec);
+            if constexpr (Friction) PolygonPairHistory::clear_springs(rec);
             return;
         }
-        const double rmin = std::min(bound_[i], bound_[j]);
+        const Vec2 ci = g.x[i], cj = g.x[j];
+        const double rmin = std::min(bound[i], bound[j]);
         if constexpr (Friction) {
             point_law.mu = pair_friction(g, i, j, law.mu, mu_override_);
-            for (int k = 0; k < count; ++k) body[k] = to_body(pts[k].x, g.x[i], rotation_[i]);
-            if (!match_in_order(*rec, pts, count, xi)) {
+            const Vec2 rot{cos_[i], sin_[i]};
+            for (int k = 0; k < count; ++k) body[k] = to_body(pts[k].x, ci, rot);
+            if (!match_in_order(rec, pts, count, xi)) {
                 Spring old[PolygonPairHistory::max_springs];
-                const int nold = history_.previous(static_cast<std::size_t>(p), old);
-                springs_created_ += match_springs(old, nold, pts, count, body,
-                                                  std::min(match_tol_[i], match_tol_[j]), xi);
+                const int nold = history_.previous(p, old);
+                springs_created_ +=
+                    match_springs(old, nold, pts, count, body,
+                                  std::min(match_tolerance(i), match_tolerance(j)), xi);
             }
-            PolygonPairHistory::clear_springs(*rec);
+            PolygonPairHistory::clear_springs(rec);
         }
+        const Vec2 vi = g.v[i], vj = g.v[j];
+        const double wi = g.omega[i], wj = g.omega[j];
+        Vec2 fi = g.f[i], fj = g.f[j];
+        double ti = g.torque[i], tj = g.torque[j];
+        double hmax = 0.0;
+        int rank = 0;
         for (int k = 0; k < count; ++k) {
             const ShadowPoint& q = pts[k];
             if (!(q.h > 0.0)) continue;
-            const Vec2 vrel = (g.v[j] + cross(g.omega[j], q.x - g.x[j])) -
-                              (g.v[i] + cross(g.omega[i], q.x - g.x[i]));
+            const Vec2 vrel = (vj + cross(wj, q.x - cj)) - (vi + cross(wi, q.x - ci));
             const ContactForce cf =
                 contact_force(point_law, q.h, q.n, vrel, gn, xi[k], spring_dt, Friction);
-            if constexpr (Friction)
-                history_.append(static_cast<std::size_t>(p), *rec, Spring{q.id, xi[k], body[k]});
-            add_point_force(g, i, j, q.x, cf.fn * q.n + cf.ft * perp(q.n));
-            max_overlap = std::max(max_overlap, q.h / rmin);
-            if (q.fallback || q.h > 0.05 * rmin) ++deep_contacts_;
+            if constexpr (Friction) {
+                // Up to two points (the common cases) fill the record's inline springs.
+                if constexpr (Points > 0 && Points <= PolygonPairHistory::inline_springs)
+                    PolygonPairHistory::set_inline(rec, rank, q.id, xi[k], body[k]);
+                else
+                    history_.append(p, rec, Spring{q.id, xi[k], body[k]});
+            }
+            ++rank;
+            const Vec2 F = cf.fn * q.n + cf.ft * perp(q.n);
+            fi -= F;
+            fj += F;
+            ti -= cross(q.x - ci, F);
+            tj += cross(q.x - cj, F);
+            // Division by rmin > 0 keeps the order: the largest h gives the largest ratio.
+            hmax = std::max(hmax, q.h);
+            deep_contacts += (q.fallback || q.h > 0.05 * rmin) ? 1 : 0;
             if constexpr (Record)
                 table.push_back(ContactPoint{i, j, q.id, q.x, q.n, q.h, cf.fn, cf.ft, q.type,
                                              static_cast<std::uint8_t>(active), cf.sliding});
         }
+        if constexpr (Friction && Points > 0 && Points <= PolygonPairHistory::inline_springs)
+            history_.end_inline(rec, rank);
+        g.f[i] = fi;
+        g.f[j] = fj;
+        g.torque[i] = ti;
+        g.torque[j] = tj;
+        max_overlap = std::max(max_overlap, hmax / rmin);
     };
     // More than 2 points is a deep fallback: rare, kept out of line so that the common cases
     // stay small enough for the compiler to inline what they call.
-    auto deep_pair_points = [&](int count) __attribute__((noinline)) {
-        pair_points.template operator()<0>(count);
+    auto deep_pair_points = [&](int count, int i, int j, std::size_t p, double gn,
+                                PolygonPairHistory::Record& rec) __attribute__((noinline)) {
+        pair_points.template operator()<0>(count, i, j, p, gn, rec);
     };
 
-    for (i = 0; i < n; ++i) {
+    // A padded partner's view differs from the last one in these three fields only (view()).
+    PolygonView padded{nullptr, nullptr, nullptr, 0, Vec2{}, nullptr, 0.0, nullptr};
+    PolygonView generic;
+    long long reference_switches = 0;
+    for (int i = 0; i < n; ++i) {
         const PolygonView pi = view(i);
         const int last = nl.first[i + 1];
-        for (p = nl.first[i]; p < last; ++p) {
-            j = nl.partner[p];
+        for (int p = nl.first[i]; p < last; ++p) {
+            const int j = nl.partner[p];
             // Partners are scattered in memory and the narrow phase stalls on the first read of
             // j's block: ask for the block of the pair after next now (a hint only).
             if (p + 2 < last) {
                 const int j2 = nl.partner[p + 2];
                 for (int line = 0; line < static_cast<int>(sizeof(SoaBlock)) / 64; ++line)
-                    __builtin_prefetch(reinterpret_cast<const char*>(&soa_[j2]) + 64 * line);
+                    __builtin_prefetch(reinterpret_cast<const char*>(&soa[j2]) + 64 * line);
                 __builtin_prefetch(&g.x[j2]);
                 __builtin_prefetch(&g.v[j2]);
                 __builtin_prefetch(&g.f[j2], 1);
                 __builtin_prefetch(&g.omega[j2]);
                 __builtin_prefetch(&g.torque[j2], 1);
             }
-            rec = &history_[static_cast<std::size_t>(p)];
+            const std::size_t slot = static_cast<std::size_t>(p);
+            PolygonPairHistory::Record& rec = history_[slot];
             // A pair that returns without writing springs loses last step's (they are in place).
             auto no_springs = [&] {
-                if constexpr (Friction) PolygonPairHistory::clear_springs(*rec);
+                if constexpr (Friction) PolygonPairHistory::clear_springs(rec);
             };
-            const double reach = bound_[i] + bound_[j] + alert_;
+            const double reach = bound[i] + bound[j] + alert;
             if (norm2(g.x[j] - g.x[i]) >= reach * reach) {
                 // The motion clocks bound separations of pairs within reach only.
-                certificates_[static_cast<std::size_t>(p)].drop();
+                certificates_[slot].drop();
                 no_springs();
                 continue;
             }
-            const PolygonView pj = view(j);
-            gn = pair_damping_[static_cast<std::size_t>(p)];
-            ShadowState& st = rec->shadow;
+            const int nj = vertex_first[j + 1] - vertex_first[j];
+            const PolygonView* pj = &padded;
+            if (nj <= soa_width) {
+                padded.n = nj;
+                padded.centre = g.x[j];
+                padded.soa = soa[j].value;
+            } else {
+                generic = view(j);
+                pj = &generic;
+            }
+            const double gn = damping[slot];
+            ShadowState& st = rec.shadow;
             const int ref_body = st.ref_body, ref_edge = st.ref_edge;
 
-            const int count =
-                collide(pi, pj, st, alert_, mode_, pts, hysteresis_,
-                        certify_ ? &certificates_[static_cast<std::size_t>(p)] : nullptr);
+            const int count = collide(pi, *pj, st, alert, mode, pts, hysteresis,
+                                      certificates ? certificates + slot : nullptr);
             if (count == 0) {
                 no_springs();
                 continue;
             }
             if (ref_body >= 0 && (st.ref_body != ref_body || st.ref_edge != ref_edge))
-                ++reference_switches_;
+                ++reference_switches;
             // The point count is 1 or 2 about at random: one switch on it, then loops of a
             // compile-time length, instead of a mispredicted exit in each of the loops below.
             switch (count) {
             case 1:
-                pair_points.template operator()<1>(1);
+                pair_points.template operator()<1>(1, i, j, slot, gn, rec);
                 break;
             case 2:
-                pair_points.template operator()<2>(2);
+                pair_points.template operator()<2>(2, i, j, slot, gn, rec);
                 break;
             default:
-                deep_pair_points(count);
+                deep_pair_points(count, i, j, slot, gn, rec);
                 break;
             }
         }
     }
     max_overlap_ = max_overlap;
+    deep_contacts_ += deep_contacts;
+    reference_switches_ += reference_switches;
 }
 
 template <bool Friction, bool Record> void PolygonShadowPair::compute_walls(double spring_dt) {
@@ -504,7 +597,6 @@ void PolygonShadowPair::compute() {
     if (vertex_first_.size() != n + 1) size_buffers(); // grains added or removed mid-run
     refresh_polygons();
     wall_candidates_.update(sim_.grains, sim_.box, nl, bound_, alert_);
-    if (certify_) advance_clocks(); // else collide() gets no certificate (compute_grains)
     // The run's setup recomputes the forces of a step already integrated: the springs keep their
     // elongation (LAMMPS's shearupdate = 0 in setup), so that splitting a run changes nothing.
     const bool setup = setup_pending_ && sim_.step == init_step_;

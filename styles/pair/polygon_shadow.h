@@ -49,6 +49,14 @@
 
 namespace granula {
 
+/// The body-frame edges of a shape of soa_width vertices (hexagons) as structure of arrays, from
+/// which the refresh writes a grain's padded block with loops of fixed length.
+struct ShapeBlock {
+    double vx[soa_width] = {}, vy[soa_width] = {}; ///< vertices
+    double nx[soa_width] = {}, ny[soa_width] = {}; ///< outward edge normals
+    double length[soa_width] = {};
+};
+
 class PolygonShadowPair : public Pair {
 public:
     PolygonShadowPair(Simulation& sim, const Args& args);
@@ -81,7 +89,10 @@ private:
     template <bool Friction, bool Record> void compute_walls(double spring_dt);
     void size_buffers();
     void refresh_polygons();
-    void advance_clocks(); ///< the narrow phase's motion clocks (set_soa_clock), after refresh
+    /// Grain i's motion clock (set_soa_clock) from its state now; rho: its shape's bounding
+    /// radius, arm: 4 r_max + alert.
+    void advance_clock(std::size_t i, double rho, double arm);
+    double match_tolerance(int i) const; ///< spring matching's reach: 5% of the shortest edge
     PolygonView view(int i) const; ///< grain i as the narrow phase sees it (after the refresh)
     void restore_saved_state();
     void update_pair_damping();
@@ -115,8 +126,8 @@ private:
     std::vector<double> inradius_;  ///< min of offset_ per grain
     std::vector<double> cos_, sin_; ///< of each grain's angle, one vectorised pass per step
     std::vector<double> bound_;     ///< bounding radius of each grain now
-    std::vector<double> match_tol_; ///< position tolerance for spring matching (5% shortest edge)
-    std::vector<Vec2> rotation_;    ///< (cos theta, sin theta) per grain
+    std::vector<ShapeBlock> shape_block_; ///< per shape of soa_width vertices, its body frame
+    std::vector<double> shortest_edge_;   ///< per shape, at unit size
     /// Per grain, the padded structure of arrays of the narrow phase (PolygonView::soa), written
     /// for grains of at most soa_width vertices; 64-byte aligned so a block spans 5 cache lines.
     struct alignas(64) SoaBlock {
