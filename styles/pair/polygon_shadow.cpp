@@ -10,6 +10,9 @@
 #include <cstring>
 #include <fmt/format.h>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace granula {
 
@@ -260,22 +263,43 @@ namespace {
 
 /// The world-frame edges of a full padded block (a hexagon's) from its shape's body-frame block:
 /// what set_soa_edge(block, k, x + scale rotate(vertex), rotate(normal), scale length) writes,
-/// the same operations in the same order, as loops of fixed length that the compiler turns into
-/// two edges per SSE2 instruction.
-void write_full_block(const ShapeBlock& b, Vec2 x, double c, double sn, double scale,
-                      double* __restrict out) {
-    double* __restrict vx = out;
-    double* __restrict vy = out + soa_width;
-    double* __restrict nx = out + 2 * soa_width;
-    double* __restrict ny = out + 3 * soa_width;
-    double* __restrict offset = out + 4 * soa_width;
-    double* __restrict length = out + 5 * soa_width;
-    for (int k = 0; k < soa_width; ++k) vx[k] = x.x + scale * (c * b.vx[k] - sn * b.vy[k]);
-    for (int k = 0; k < soa_width; ++k) vy[k] = x.y + scale * (sn * b.vx[k] + c * b.vy[k]);
-    for (int k = 0; k < soa_width; ++k) nx[k] = c * b.nx[k] - sn * b.ny[k];
-    for (int k = 0; k < soa_width; ++k) ny[k] = sn * b.nx[k] + c * b.ny[k];
-    for (int k = 0; k < soa_width; ++k) offset[k] = nx[k] * vx[k] + ny[k] * vy[k];
-    for (int k = 0; k < soa_width; ++k) length[k] = scale * b.length[k];
+/// the same operations in the same order (so the same values, bit for bit), two edges per SSE2
+/// instruction. GCC does not vectorise the plain loops by itself (it cannot rule out that the
+/// shape block and the grain block overlap).
+void write_full_block(const ShapeBlock& b, Vec2 x, double c, double sn, double scale, double* out) {
+#if defined(__SSE2__)
+    static_assert(soa_width % 2 == 0, "edges in pairs, each array 16-byte aligned in the block");
+    const __m128d cc = _mm_set1_pd(c), ss = _mm_set1_pd(sn), sc = _mm_set1_pd(scale);
+    const __m128d px = _mm_set1_pd(x.x), py = _mm_set1_pd(x.y);
+    for (int k = 0; k < soa_width; k += 2) {
+        const __m128d bvx = _mm_loadu_pd(b.vx + k), bvy = _mm_loadu_pd(b.vy + k);
+        const __m128d bnx = _mm_loadu_pd(b.nx + k), bny = _mm_loadu_pd(b.ny + k);
+        const __m128d vx =
+            _mm_add_pd(px, _mm_mul_pd(sc, _mm_sub_pd(_mm_mul_pd(cc, bvx), _mm_mul_pd(ss, bvy))));
+        const __m128d vy =
+            _mm_add_pd(py, _mm_mul_pd(sc, _mm_add_pd(_mm_mul_pd(ss, bvx), _mm_mul_pd(cc, bvy))));
+        const __m128d nx = _mm_sub_pd(_mm_mul_pd(cc, bnx), _mm_mul_pd(ss, bny));
+        const __m128d ny = _mm_add_pd(_mm_mul_pd(ss, bnx), _mm_mul_pd(cc, bny));
+        _mm_store_pd(out + k, vx);
+        _mm_store_pd(out + soa_width + k, vy);
+        _mm_store_pd(out + 2 * soa_width + k, nx);
+        _mm_store_pd(out + 3 * soa_width + k, ny);
+        _mm_store_pd(out + 4 * soa_width + k, _mm_add_pd(_mm_mul_pd(nx, vx), _mm_mul_pd(ny, vy)));
+        _mm_store_pd(out + 5 * soa_width + k, _mm_mul_pd(sc, _mm_loadu_pd(b.length + k)));
+    }
+#else
+    for (int k = 0; k < soa_width; ++k) {
+        const double vx = x.x + scale * (c * b.vx[k] - sn * b.vy[k]);
+        const double vy = x.y + scale * (sn * b.vx[k] + c * b.vy[k]);
+        const double nx = c * b.nx[k] - sn * b.ny[k], ny = sn * b.nx[k] + c * b.ny[k];
+        out[k] = vx;
+        out[soa_width + k] = vy;
+        out[2 * soa_width + k] = nx;
+        out[3 * soa_width + k] = ny;
+        out[4 * soa_width + k] = nx * vx + ny * vy;
+        out[5 * soa_width + k] = scale * b.length[k];
+    }
+#endif
 }
 
 } // namespace
@@ -352,171 +376,180 @@ inline PolygonView PolygonShadowPair::view(int i) const {
                        sim_.grains.x[i], &offset_[v0], inradius_[i]};
 }
 
+template <bool Friction, bool Record, int Points>
+[[gnu::always_inline]] inline PolygonShadowPair::PairTally
+PolygonShadowPair::pair_points(const PairArrays& a, const ShadowPoint* pts, int count, int i, int j,
+                               std::size_t p, double gn, double spring_dt) {
+    if constexpr (Points > 0) count = Points;
+    int active = 0;
+    for (int k = 0; k < count; ++k) active += pts[k].h > 0.0 ? 1 : 0;
+    PolygonPairHistory::Record& rec = history_[p];
+    if (active == 0) {
+        if constexpr (Friction) PolygonPairHistory::clear_springs(rec);
+        return {};
+    }
+    const ContactLaw& law = coeff_.grain;
+    ContactLaw point_law = law;
+    const Vec2 ci = a.x[i], cj = a.x[j];
+    const double rmin = std::min(a.bound[i], a.bound[j]);
+    const double deep_h = 0.05 * rmin;
+    Vec2 body[PolygonPairHistory::max_springs];
+    double xi[PolygonPairHistory::max_springs] = {0.0, 0.0, 0.0, 0.0};
+    if constexpr (Friction) {
+        point_law.mu = pair_friction(sim_.grains, i, j, law.mu, mu_override_);
+        const Vec2 rot{a.cos[i], a.sin[i]};
+        for (int k = 0; k < count; ++k) body[k] = to_body(pts[k].x, ci, rot);
+        if (!match_in_order(rec, pts, count, xi)) {
+            Spring old[PolygonPairHistory::max_springs];
+            const int nold = history_.previous(p, old);
+            springs_created_ += match_springs(old, nold, pts, count, body,
+                                              std::min(match_tolerance(i), match_tolerance(j)), xi);
+        }
+        PolygonPairHistory::clear_springs(rec);
+    }
+    // The grains' forces and torques are read once and written once per pair: in registers each
+    // point adds its share in the order the points come, so the sums are those of one update
+    // per point.
+    const Vec2 vi = a.v[i], vj = a.v[j];
+    const double wi = a.omega[i], wj = a.omega[j];
+    Vec2 fi = a.f[i], fj = a.f[j];
+    double ti = a.torque[i], tj = a.torque[j];
+    PairTally tally;
+    double hmax = 0.0;
+    int rank = 0;
+    for (int k = 0; k < count; ++k) {
+        const ShadowPoint q = pts[k];
+        if (!(q.h > 0.0)) continue;
+        const Vec2 vrel = (vj + cross(wj, q.x - cj)) - (vi + cross(wi, q.x - ci));
+        const ContactForce cf =
+            contact_force(point_law, q.h, q.n, vrel, gn, xi[k], spring_dt, Friction);
+        if constexpr (Friction) {
+            // Up to two points (the common cases) fill the record's inline springs.
+            if constexpr (Points > 0 && Points <= PolygonPairHistory::inline_springs)
+                PolygonPairHistory::set_inline(rec, rank, q.id, xi[k], body[k]);
+            else
+                history_.append(p, rec, Spring{q.id, xi[k], body[k]});
+        }
+        ++rank;
+        const Vec2 F = cf.fn * q.n + cf.ft * perp(q.n);
+        fi -= F;
+        fj += F;
+        ti -= cross(q.x - ci, F);
+        tj += cross(q.x - cj, F);
+        hmax = std::max(hmax, q.h);
+        tally.deep += (q.h > deep_h) | q.fallback;
+        if constexpr (Record)
+            sim_.contacts.points.push_back(ContactPoint{i, j, q.id, q.x, q.n, q.h, cf.fn, cf.ft,
+                                                        q.type, static_cast<std::uint8_t>(active),
+                                                        cf.sliding});
+    }
+    if constexpr (Friction && Points > 0 && Points <= PolygonPairHistory::inline_springs)
+        history_.end_inline(rec, rank);
+    a.f[i] = fi;
+    a.f[j] = fj;
+    a.torque[i] = ti;
+    a.torque[j] = tj;
+    // Division by rmin > 0 keeps the order: the largest h gives the largest ratio.
+    tally.overlap = hmax / rmin;
+    return tally;
+}
+
+template <bool Friction, bool Record>
+[[gnu::noinline]] PolygonShadowPair::PairTally
+PolygonShadowPair::deep_pair_points(PairArrays a, const ShadowPoint* pts, int count, int i, int j,
+                                    std::size_t p, double gn, double spring_dt) {
+    return pair_points<Friction, Record, 0>(a, pts, count, i, j, p, gn, spring_dt);
+}
+
 template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(double spring_dt) {
     Grains& g = sim_.grains;
     const NeighborList& nl = sim_.neighbors;
-    const ContactLaw& law = coeff_.grain;
     const int n = static_cast<int>(g.count());
-    auto& table = sim_.contacts.points;
-    double max_overlap = max_overlap_;
-    long long deep_contacts = 0;
-    ContactLaw point_law = law;
-    ShadowPoint pts[4];
-    Vec2 body[4];
-    double xi[4] = {0.0, 0.0, 0.0, 0.0};
-    // What the loop reads of the style, in locals: collide() is an opaque call, after which the
-    // compiler would reload every member and vector base pointer of the style.
+    // What the loop reads of the grains and of the style, in locals: collide() is an opaque
+    // call, after which the compiler would reload every member and every vector's base.
+    const PairArrays a{g.x.data(),      g.v.data(),    g.omega.data(), g.f.data(),
+                       g.torque.data(), bound_.data(), cos_.data(),    sin_.data()};
     const double alert = alert_, hysteresis = hysteresis_;
     const NormalMode mode = mode_;
-    const double* const bound = bound_.data();
     const double* const damping = pair_damping_.data();
-    ShadowCertificate* const certificates = certify_ ? certificates_.data() : nullptr;
+    ShadowCertificate* const certificates = certificates_.data();
+    const bool certify = certify_;
     const SoaBlock* const soa = soa_.data();
     const int* const vertex_first = vertex_first_.data();
+    const int* const first = nl.first.data();
+    const int* const partner = nl.partner.data();
+    ShadowPoint pts[4];
+    double max_overlap = max_overlap_;
+    long long deep_contacts = 0, reference_switches = 0;
 
-    // The points of pair p (i, j) that collide() wrote to pts; Points > 0 is their count. The
-    // grains' forces and torques are read once and written once per pair: in registers each point
-    // adds its share in the order the points come, so the sums are those of one update per point.
-    auto pair_points = [&]<int Points>(int count, int i, int j, std::size_t p, double gn,
-                                       PolygonPairHistory::Record& rec) {
-        if constexpr (Points > 0) count = Points;
-        int active = 0;
-        for (int k = 0; k < count; ++k) active += pts[k].h > 0.0 ? 1 : 0;
-        if (active == 0) {
-            if constexpr (Friction) PolygonPairHistory::clear_springs(rec);
-            return;
-        }
-        const Vec2 ci = g.x[i], cj = g.x[j];
-        const double rmin = std::min(bound[i], bound[j]);
-        if constexpr (Friction) {
-            point_law.mu = pair_friction(g, i, j, law.mu, mu_override_);
-            const Vec2 rot{cos_[i], sin_[i]};
-            for (int k = 0; k < count; ++k) body[k] = to_body(pts[k].x, ci, rot);
-            if (!match_in_order(rec, pts, count, xi)) {
-                Spring old[PolygonPairHistory::max_springs];
-                const int nold = history_.previous(p, old);
-                springs_created_ +=
-                    match_springs(old, nold, pts, count, body,
-                                  std::min(match_tolerance(i), match_tolerance(j)), xi);
-            }
-            PolygonPairHistory::clear_springs(rec);
-        }
-        const Vec2 vi = g.v[i], vj = g.v[j];
-        const double wi = g.omega[i], wj = g.omega[j];
-        Vec2 fi = g.f[i], fj = g.f[j];
-        double ti = g.torque[i], tj = g.torque[j];
-        double hmax = 0.0;
-        int rank = 0;
-        for (int k = 0; k < count; ++k) {
-            const ShadowPoint& q = pts[k];
-            if (!(q.h > 0.0)) continue;
-            const Vec2 vrel = (vj + cross(wj, q.x - cj)) - (vi + cross(wi, q.x - ci));
-            const ContactForce cf =
-                contact_force(point_law, q.h, q.n, vrel, gn, xi[k], spring_dt, Friction);
-            if constexpr (Friction) {
-                // Up to two points (the common cases) fill the record's inline springs.
-                if constexpr (Points > 0 && Points <= PolygonPairHistory::inline_springs)
-                    PolygonPairHistory::set_inline(rec, rank, q.id, xi[k], body[k]);
-                else
-                    history_.append(p, rec, Spring{q.id, xi[k], body[k]});
-            }
-            ++rank;
-            const Vec2 F = cf.fn * q.n + cf.ft * perp(q.n);
-            fi -= F;
-            fj += F;
-            ti -= cross(q.x - ci, F);
-            tj += cross(q.x - cj, F);
-            // Division by rmin > 0 keeps the order: the largest h gives the largest ratio.
-            hmax = std::max(hmax, q.h);
-            deep_contacts += (q.fallback || q.h > 0.05 * rmin) ? 1 : 0;
-            if constexpr (Record)
-                table.push_back(ContactPoint{i, j, q.id, q.x, q.n, q.h, cf.fn, cf.ft, q.type,
-                                             static_cast<std::uint8_t>(active), cf.sliding});
-        }
-        if constexpr (Friction && Points > 0 && Points <= PolygonPairHistory::inline_springs)
-            history_.end_inline(rec, rank);
-        g.f[i] = fi;
-        g.f[j] = fj;
-        g.torque[i] = ti;
-        g.torque[j] = tj;
-        max_overlap = std::max(max_overlap, hmax / rmin);
-    };
-    // More than 2 points is a deep fallback: rare, kept out of line so that the common cases
-    // stay small enough for the compiler to inline what they call.
-    auto deep_pair_points = [&](int count, int i, int j, std::size_t p, double gn,
-                                PolygonPairHistory::Record& rec) __attribute__((noinline)) {
-        pair_points.template operator()<0>(count, i, j, p, gn, rec);
-    };
-
-    // A padded partner's view differs from the last one in these three fields only (view()).
+    // A padded partner's view differs from the last one in three fields only (view()).
     PolygonView padded{nullptr, nullptr, nullptr, 0, Vec2{}, nullptr, 0.0, nullptr};
     PolygonView generic;
-    long long reference_switches = 0;
     for (int i = 0; i < n; ++i) {
         const PolygonView pi = view(i);
-        const int last = nl.first[i + 1];
-        for (int p = nl.first[i]; p < last; ++p) {
-            const int j = nl.partner[p];
+        const int last = first[i + 1];
+        for (int p = first[i]; p < last; ++p) {
+            const int j = partner[p];
             // Partners are scattered in memory and the narrow phase stalls on the first read of
             // j's block: ask for the block of the pair after next now (a hint only).
             if (p + 2 < last) {
-                const int j2 = nl.partner[p + 2];
+                const int j2 = partner[p + 2];
                 for (int line = 0; line < static_cast<int>(sizeof(SoaBlock)) / 64; ++line)
                     __builtin_prefetch(reinterpret_cast<const char*>(&soa[j2]) + 64 * line);
-                __builtin_prefetch(&g.x[j2]);
-                __builtin_prefetch(&g.v[j2]);
-                __builtin_prefetch(&g.f[j2], 1);
-                __builtin_prefetch(&g.omega[j2]);
-                __builtin_prefetch(&g.torque[j2], 1);
+                __builtin_prefetch(&a.x[j2]);
+                __builtin_prefetch(&a.v[j2]);
+                __builtin_prefetch(&a.f[j2], 1);
+                __builtin_prefetch(&a.omega[j2]);
+                __builtin_prefetch(&a.torque[j2], 1);
             }
             const std::size_t slot = static_cast<std::size_t>(p);
-            PolygonPairHistory::Record& rec = history_[slot];
-            // A pair that returns without writing springs loses last step's (they are in place).
-            auto no_springs = [&] {
-                if constexpr (Friction) PolygonPairHistory::clear_springs(rec);
-            };
-            const double reach = bound[i] + bound[j] + alert;
-            if (norm2(g.x[j] - g.x[i]) >= reach * reach) {
+            ShadowState& st = history_[slot].shadow;
+            const double reach = a.bound[i] + a.bound[j] + alert;
+            if (norm2(a.x[j] - a.x[i]) >= reach * reach) {
                 // The motion clocks bound separations of pairs within reach only.
-                certificates_[slot].drop();
-                no_springs();
+                certificates[slot].drop();
+                // A pair that returns without writing springs loses last step's (in place).
+                if constexpr (Friction) PolygonPairHistory::clear_springs(history_[slot]);
                 continue;
             }
             const int nj = vertex_first[j + 1] - vertex_first[j];
             const PolygonView* pj = &padded;
             if (nj <= soa_width) {
                 padded.n = nj;
-                padded.centre = g.x[j];
+                padded.centre = a.x[j];
                 padded.soa = soa[j].value;
             } else {
                 generic = view(j);
                 pj = &generic;
             }
-            const double gn = damping[slot];
-            ShadowState& st = rec.shadow;
             const int ref_body = st.ref_body, ref_edge = st.ref_edge;
-
             const int count = collide(pi, *pj, st, alert, mode, pts, hysteresis,
-                                      certificates ? certificates + slot : nullptr);
+                                      certify ? certificates + slot : nullptr);
             if (count == 0) {
-                no_springs();
+                if constexpr (Friction) PolygonPairHistory::clear_springs(history_[slot]);
                 continue;
             }
             if (ref_body >= 0 && (st.ref_body != ref_body || st.ref_edge != ref_edge))
                 ++reference_switches;
             // The point count is 1 or 2 about at random: one switch on it, then loops of a
-            // compile-time length, instead of a mispredicted exit in each of the loops below.
+            // compile-time length, instead of a mispredicted exit in each loop over the points.
+            // More than 2 is a deep fallback: rare, out of line so that the common cases stay
+            // small enough for the compiler to inline what they call.
+            const double gn = damping[slot];
+            PairTally t;
             switch (count) {
             case 1:
-                pair_points.template operator()<1>(1, i, j, slot, gn, rec);
+                t = pair_points<Friction, Record, 1>(a, pts, 1, i, j, slot, gn, spring_dt);
                 break;
             case 2:
-                pair_points.template operator()<2>(2, i, j, slot, gn, rec);
+                t = pair_points<Friction, Record, 2>(a, pts, 2, i, j, slot, gn, spring_dt);
                 break;
             default:
-                deep_pair_points(count, i, j, slot, gn, rec);
+                t = deep_pair_points<Friction, Record>(a, pts, count, i, j, slot, gn, spring_dt);
                 break;
             }
+            max_overlap = std::max(max_overlap, t.overlap);
+            deep_contacts += t.deep;
         }
     }
     max_overlap_ = max_overlap;

@@ -85,7 +85,30 @@ public:
     long long deep_contacts() const { return deep_contacts_; } ///< fallback or h > 0.05 R
 
 private:
+    /// What the pair loop reads and writes per grain, as raw pointers (see compute_grains).
+    struct PairArrays {
+        const Vec2* x;
+        const Vec2* v;
+        const double* omega;
+        Vec2* f;
+        double* torque;
+        const double* bound;
+        const double* cos;
+        const double* sin;
+    };
+    /// What a pair adds to the step's diagnostics: its largest h / r_min, its deep points.
+    struct PairTally {
+        double overlap = 0.0;
+        int deep = 0;
+    };
     template <bool Friction, bool Record> void compute_grains(double spring_dt);
+    /// The law at the points of pair p (i, j) that collide() wrote (Points > 0: their count).
+    template <bool Friction, bool Record, int Points>
+    PairTally pair_points(const PairArrays& a, const ShadowPoint* pts, int count, int i, int j,
+                          std::size_t p, double gn, double spring_dt);
+    template <bool Friction, bool Record>
+    PairTally deep_pair_points(PairArrays a, const ShadowPoint* pts, int count, int i, int j,
+                               std::size_t p, double gn, double spring_dt);
     template <bool Friction, bool Record> void compute_walls(double spring_dt);
     void size_buffers();
     void refresh_polygons();
