@@ -34,10 +34,14 @@
 //
 // Broad phase: the shared Verlet list over bounding circles centred on the centroids; rotation
 // never moves such a circle, so the list's displacement criterion is exact for rotating polygons.
-// Narrow phase: each grain of <= 6 vertices carries a motion clock (advance_clocks: how far any
+// Narrow phase: each grain of <= 6 vertices carries a motion clock (advance_clock: how far any
 // of its separations can have moved since the run began), so that a pair's search can reuse its
 // certificate (ShadowCertificate) and evaluate two edges instead of twelve, with the same
 // answer; a pair that leaves reach drops its certificate (the clock's bound assumes reach).
+// Refresh: one pass over the grains writes each one's padded block and advances its clock; a
+// hexagon's block comes from its shape's body-frame block (ShapeBlock) with SSE2, two edges per
+// instruction, the same operations as the scalar rotation. The pair loop keeps the two grains'
+// forces in registers for the pair's points and writes them once.
 #include "api/Style.h"
 #include "contact/ContactHistory.h"
 #include "contact/PairCoefficients.h"
