@@ -19,7 +19,8 @@
 // narrow phase's state and the pair's first two springs, rewritten in place each step (a third
 // or fourth spring, from a deep fallback, in an overflow list); records follow their pairs
 // through rebuilds, and the restart data keys springs by grain tags as before. Grain-wall springs
-// stay in a ContactHistory. The damping coefficient of each pair is cached until the list, a
+// are kept by slot (4 x grain + side) in a WallSpringHistory, which clears only the slots last
+// written. The damping coefficient of each pair is cached until the list, a
 // mass or the law changes.
 // normal edge (default, Mode B'): each end is a vertex against an edge, its depth and force are
 //   measured along that edge's normal: the force is -grad(k_n h^2/2), energy is conserved.
@@ -34,10 +35,14 @@
 //
 // Broad phase: the shared Verlet list over bounding circles centred on the centroids; rotation
 // never moves such a circle, so the list's displacement criterion is exact for rotating polygons.
-// Narrow phase: each grain of <= 6 vertices carries a motion clock (advance_clocks: how far any
+// Narrow phase: each grain of <= 6 vertices carries a motion clock (advance_clock: how far any
 // of its separations can have moved since the run began), so that a pair's search can reuse its
 // certificate (ShadowCertificate) and evaluate two edges instead of twelve, with the same
 // answer; a pair that leaves reach drops its certificate (the clock's bound assumes reach).
+// Refresh: one pass over the grains writes each one's padded block and advances its clock; a
+// hexagon's block comes from its shape's body-frame block (ShapeBlock) with SSE2, two edges per
+// instruction, the same operations as the scalar rotation. The pair loop keeps the two grains'
+// forces in registers for the pair's points and writes them once.
 #include "api/Style.h"
 #include "contact/ContactHistory.h"
 #include "contact/PairCoefficients.h"
@@ -48,6 +53,14 @@
 #include <vector>
 
 namespace granula {
+
+/// The body-frame edges of a shape of soa_width vertices (hexagons) as structure of arrays, from
+/// which the refresh writes a grain's padded block with loops of fixed length.
+struct ShapeBlock {
+    double vx[soa_width] = {}, vy[soa_width] = {}; ///< vertices
+    double nx[soa_width] = {}, ny[soa_width] = {}; ///< outward edge normals
+    double length[soa_width] = {};
+};
 
 class PolygonShadowPair : public Pair {
 public:
@@ -77,11 +90,37 @@ public:
     long long deep_contacts() const { return deep_contacts_; } ///< fallback or h > 0.05 R
 
 private:
+    /// What the pair loop reads and writes per grain, as raw pointers (see compute_grains).
+    struct PairArrays {
+        const Vec2* x;
+        const Vec2* v;
+        const double* omega;
+        Vec2* f;
+        double* torque;
+        const double* bound;
+        const double* cos;
+        const double* sin;
+    };
+    /// What a pair adds to the step's diagnostics: its largest h / r_min, its deep points.
+    struct PairTally {
+        double overlap = 0.0;
+        int deep = 0;
+    };
     template <bool Friction, bool Record> void compute_grains(double spring_dt);
+    /// The law at the points of pair p (i, j) that collide() wrote (Points > 0: their count).
+    template <bool Friction, bool Record, int Points>
+    PairTally pair_points(const PairArrays& a, const ShadowPoint* pts, int count, int i, int j,
+                          std::size_t p, double gn, double spring_dt);
+    template <bool Friction, bool Record>
+    PairTally deep_pair_points(PairArrays a, const ShadowPoint* pts, int count, int i, int j,
+                               std::size_t p, double gn, double spring_dt);
     template <bool Friction, bool Record> void compute_walls(double spring_dt);
     void size_buffers();
     void refresh_polygons();
-    void advance_clocks(); ///< the narrow phase's motion clocks (set_soa_clock), after refresh
+    /// Grain i's motion clock (set_soa_clock) from its state now; rho: its shape's bounding
+    /// radius, arm: 4 r_max + alert.
+    void advance_clock(std::size_t i, double rho, double arm);
+    double match_tolerance(int i) const; ///< spring matching's reach: 5% of the shortest edge
     PolygonView view(int i) const; ///< grain i as the narrow phase sees it (after the refresh)
     void restore_saved_state();
     void update_pair_damping();
@@ -91,8 +130,8 @@ private:
     double alert_ = 0.0;
     double hysteresis_ = -1.0; ///< < 0: the geometry's default (1e-6 x reference edge length)
 
-    PolygonPairHistory history_;  ///< per neighbour pair: narrow-phase state and springs
-    ContactHistory wall_history_; ///< grain-wall springs, slot = 4 * grain + side
+    PolygonPairHistory history_;     ///< per neighbour pair: narrow-phase state and springs
+    WallSpringHistory wall_history_; ///< grain-wall springs, slot = 4 * grain + side
     /// Per neighbour pair, g_n = 2 zeta sqrt(k_n m_eff) of the law, kept until the list, a mass
     /// or the law changes (the pair loop then waits for no division or square root).
     std::vector<double> pair_damping_;
@@ -115,8 +154,8 @@ private:
     std::vector<double> inradius_;  ///< min of offset_ per grain
     std::vector<double> cos_, sin_; ///< of each grain's angle, one vectorised pass per step
     std::vector<double> bound_;     ///< bounding radius of each grain now
-    std::vector<double> match_tol_; ///< position tolerance for spring matching (5% shortest edge)
-    std::vector<Vec2> rotation_;    ///< (cos theta, sin theta) per grain
+    std::vector<ShapeBlock> shape_block_; ///< per shape of soa_width vertices, its body frame
+    std::vector<double> shortest_edge_;   ///< per shape, at unit size
     /// Per grain, the padded structure of arrays of the narrow phase (PolygonView::soa), written
     /// for grains of at most soa_width vertices; 64-byte aligned so a block spans 5 cache lines.
     struct alignas(64) SoaBlock {
