@@ -485,14 +485,16 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
     // A padded partner's view differs from the last one in three fields only (view()).
     PolygonView padded{nullptr, nullptr, nullptr, 0, Vec2{}, nullptr, 0.0, nullptr};
     PolygonView generic;
+    const int pair_count = first[n];
     for (int i = 0; i < n; ++i) {
         const PolygonView pi = view(i);
         const int last = first[i + 1];
         for (int p = first[i]; p < last; ++p) {
             const int j = partner[p];
             // Partners are scattered in memory and the narrow phase stalls on the first read of
-            // j's block: ask for the block of the pair after next now (a hint only).
-            if (p + 2 < last) {
+            // j's block: ask for the block of the pair after next now (a hint only), across
+            // rows (a row has ~3 pairs: within the row, its first two would never be asked for).
+            if (p + 2 < pair_count) {
                 const int j2 = partner[p + 2];
                 for (int line = 0; line < static_cast<int>(sizeof(SoaBlock)) / 64; ++line)
                     __builtin_prefetch(reinterpret_cast<const char*>(&soa[j2]) + 64 * line);
