@@ -19,6 +19,12 @@ struct Axis {
     int edge = 0;
 };
 
+/// normal[k].vertex[k] of a padded block: what set_soa_edge's dot(normal, vertex) was, the same
+/// products and sum on the same doubles.
+inline double edge_offset(const double* block, int k) {
+    return block[2 * soa_width + k] * block[k] + block[3 * soa_width + k] * block[soa_width + k];
+}
+
 // The polygon's data, from the padded block when there is one: a pair that reads only the two
 // blocks touches ~10 cache lines instead of ~20 spread over five arrays (the scene's pair loop
 // is bound by those misses). The values are the same doubles either way.
@@ -31,7 +37,7 @@ template <bool Padded = false> inline Vec2 normal_at(const PolygonView& p, int k
                                       : p.normal[k];
 }
 template <bool Padded = false> inline double length_at(const PolygonView& p, int k) {
-    return Padded || p.soa != nullptr ? p.soa[5 * soa_width + k] : p.length[k];
+    return Padded || p.soa != nullptr ? p.soa[4 * soa_width + k] : p.length[k];
 }
 
 /// Separation of b's vertices from edge k of a.
@@ -41,7 +47,7 @@ inline double separation(const PolygonView& a, int k, const PolygonView& b) {
         double m = nx * b.soa[0] + ny * b.soa[soa_width];
         for (int w = 1; w < soa_width; ++w) // padding repeats vertex 0: the minimum is unchanged
             m = std::min(m, nx * b.soa[w] + ny * b.soa[soa_width + w]);
-        return m - a.soa[4 * soa_width + k];
+        return m - edge_offset(a.soa, k);
     }
     const Vec2 nk = normal_at(a, k);
     double m = dot(nk, vertex_at(b, 0));
@@ -90,7 +96,8 @@ inline Axis best_axis(const PolygonView& a, const PolygonView& b, double alert, 
 inline void separations_soa(const double* a, const double* b, double s[soa_width]) {
     const double* nx = a + 2 * soa_width;
     const double* ny = a + 3 * soa_width;
-    const double* c = a + 4 * soa_width;
+    const double* ax = a;
+    const double* ay = a + soa_width;
     const double* bx = b;
     const double* by = b + soa_width;
 #if defined(__SSE2__)
@@ -112,13 +119,15 @@ inline void separations_soa(const double* a, const double* b, double s[soa_width
             m[h] = _mm_min_pd(_mm_add_pd(_mm_mul_pd(vnx[h], x), _mm_mul_pd(vny[h], y)), m[h]);
     }
     for (int h = 0; h < soa_width / 2; ++h)
-        _mm_storeu_pd(s + 2 * h, _mm_sub_pd(m[h], _mm_loadu_pd(c + 2 * h)));
+        _mm_storeu_pd(s + 2 * h,
+                      _mm_sub_pd(m[h], _mm_add_pd(_mm_mul_pd(vnx[h], _mm_loadu_pd(ax + 2 * h)),
+                                                  _mm_mul_pd(vny[h], _mm_loadu_pd(ay + 2 * h)))));
 #else
     double m[soa_width];
     for (int k = 0; k < soa_width; ++k) m[k] = nx[k] * bx[0] + ny[k] * by[0];
     for (int w = 1; w < soa_width; ++w)
         for (int k = 0; k < soa_width; ++k) m[k] = std::min(m[k], nx[k] * bx[w] + ny[k] * by[w]);
-    for (int k = 0; k < soa_width; ++k) s[k] = m[k] - c[k];
+    for (int k = 0; k < soa_width; ++k) s[k] = m[k] - (nx[k] * ax[k] + ny[k] * ay[k]);
 #endif
 }
 
@@ -179,12 +188,12 @@ inline double separation_across(const double* a, int k, const double* b) {
     };
     __m128d m = _mm_min_pd(_mm_min_pd(along(0), along(2)), along(4));
     m = _mm_min_sd(m, _mm_unpackhi_pd(m, m));
-    return _mm_cvtsd_f64(m) - a[4 * soa_width + k];
+    return _mm_cvtsd_f64(m) - edge_offset(a, k);
 #else
     const double nx = a[2 * soa_width + k], ny = a[3 * soa_width + k];
     double m = nx * b[0] + ny * b[soa_width];
     for (int w = 1; w < soa_width; ++w) m = std::min(m, nx * b[w] + ny * b[soa_width + w]);
-    return m - a[4 * soa_width + k];
+    return m - edge_offset(a, k);
 #endif
 }
 
@@ -499,12 +508,11 @@ void pad_soa(double* out, int n) {
     for (int k = n; k < soa_width; ++k) {
         out[k] = out[0];
         out[soa_width + k] = out[soa_width];
-        out[2 * soa_width + k] = 0.0;
-        out[3 * soa_width + k] = 0.0;
-        out[4 * soa_width + k] = infinity;
-        out[5 * soa_width + k] = 0.0;
+        out[2 * soa_width + k] = out[2 * soa_width];
+        out[3 * soa_width + k] = out[3 * soa_width];
+        out[4 * soa_width + k] = 0.0;
     }
-    for (int k = 6 * soa_width; k < soa_stride; ++k) out[k] = 0.0;
+    for (int k = 5 * soa_width; k < soa_stride; ++k) out[k] = 0.0;
     out[soa_clock] = out[soa_clock + 1] = std::numeric_limits<double>::quiet_NaN(); // no clocks
 }
 

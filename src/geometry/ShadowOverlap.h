@@ -78,12 +78,13 @@ struct PolygonView {
 
 /// Width of the padded structure-of-arrays polygon (hexagons: no padding).
 inline constexpr int soa_width = 6;
-/// Doubles per padded polygon: x, y of the vertices, x, y of the edge normals, the edge offsets
-/// normal[k].vertex[k] and the edge lengths (each soa_width long), then the motion clocks
-/// (soa_clock: distance, then turn), then padding to a multiple of 8 (a caller aligning blocks to
-/// 64 bytes keeps each on 5 cache lines).
-inline constexpr int soa_clock = 6 * soa_width;
-inline constexpr int soa_stride = (6 * soa_width + 2 + 7) / 8 * 8;
+/// Doubles per padded polygon: x, y of the vertices, x, y of the edge normals and the edge
+/// lengths (each soa_width long), then the motion clocks (soa_clock: distance, then turn): 32, so
+/// that a caller aligning blocks to 64 bytes keeps each on 4 cache lines (the pair loop waits on
+/// the partner's lines: the edge offsets normal[k].vertex[k], which a block once held too, are
+/// recomputed from the same doubles, the same value bit for bit, instead of read).
+inline constexpr int soa_clock = 5 * soa_width;
+inline constexpr int soa_stride = (5 * soa_width + 2 + 7) / 8 * 8;
 
 /// Sets the motion clocks of a padded block (after pad_soa, which leaves them NaN: no clock).
 /// `clock` is a length that grows, step after step, by at least how far the polygon's
@@ -100,8 +101,9 @@ inline void set_soa_clock(double* out, double clock, double turn) {
 }
 
 /// Writes the padded structure of arrays of a polygon of n <= soa_width vertices to out
-/// (soa_stride doubles). Padding: copies of vertex 0 (a minimum over vertices is unchanged) and
-/// zero normals with an infinite offset (their separation is -infinity: never chosen). With it,
+/// (soa_stride doubles). Padding: copies of vertex 0 and of edge 0's normal (a minimum over
+/// vertices is unchanged; a padding edge's separation is edge 0's, and the searches take the
+/// first of equals, so edge 0 and never its copy). With it,
 /// collide() reads the polygon from the block only (vertex, normal and length may then be null).
 void write_soa(const Vec2* vertex, const Vec2* normal, const double* length, int n, double* out);
 
@@ -112,8 +114,7 @@ inline void set_soa_edge(double* out, int k, Vec2 vertex, Vec2 normal, double le
     out[soa_width + k] = vertex.y;
     out[2 * soa_width + k] = normal.x;
     out[3 * soa_width + k] = normal.y;
-    out[4 * soa_width + k] = dot(normal, vertex);
-    out[5 * soa_width + k] = length;
+    out[4 * soa_width + k] = length;
 }
 /// The padding of a block whose edges 0..n-1 are set (write_soa's, see there).
 void pad_soa(double* out, int n);

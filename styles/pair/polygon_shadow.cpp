@@ -284,8 +284,7 @@ void write_full_block(const ShapeBlock& b, Vec2 x, double c, double sn, double s
         _mm_store_pd(out + soa_width + k, vy);
         _mm_store_pd(out + 2 * soa_width + k, nx);
         _mm_store_pd(out + 3 * soa_width + k, ny);
-        _mm_store_pd(out + 4 * soa_width + k, _mm_add_pd(_mm_mul_pd(nx, vx), _mm_mul_pd(ny, vy)));
-        _mm_store_pd(out + 5 * soa_width + k, _mm_mul_pd(sc, _mm_loadu_pd(b.length + k)));
+        _mm_store_pd(out + 4 * soa_width + k, _mm_mul_pd(sc, _mm_loadu_pd(b.length + k)));
     }
 #else
     for (int k = 0; k < soa_width; ++k) {
@@ -296,8 +295,7 @@ void write_full_block(const ShapeBlock& b, Vec2 x, double c, double sn, double s
         out[soa_width + k] = vy;
         out[2 * soa_width + k] = nx;
         out[3 * soa_width + k] = ny;
-        out[4 * soa_width + k] = nx * vx + ny * vy;
-        out[5 * soa_width + k] = scale * b.length[k];
+        out[4 * soa_width + k] = scale * b.length[k];
     }
 #endif
 }

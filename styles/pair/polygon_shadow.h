@@ -157,7 +157,7 @@ private:
     std::vector<ShapeBlock> shape_block_; ///< per shape of soa_width vertices, its body frame
     std::vector<double> shortest_edge_;   ///< per shape, at unit size
     /// Per grain, the padded structure of arrays of the narrow phase (PolygonView::soa), written
-    /// for grains of at most soa_width vertices; 64-byte aligned so a block spans 5 cache lines.
+    /// for grains of at most soa_width vertices; 64-byte aligned so a block spans 4 cache lines.
     struct alignas(64) SoaBlock {
         double value[soa_stride];
     };
