@@ -245,6 +245,25 @@ std::size_t PolygonShadowPair::certified_pairs() const {
     return count;
 }
 
+std::size_t PolygonShadowPair::reference_certified_pairs() const {
+    const NeighborList& nl = sim_.neighbors;
+    std::size_t count = 0;
+    if (certificates_.size() != nl.pair_count() || clock_.size() != sim_.grains.count() ||
+        history_.pairs() != nl.pair_count())
+        return 0;
+    for (std::size_t i = 0; i + 1 < nl.first.size(); ++i)
+        for (int p = nl.first[i]; p < nl.first[i + 1]; ++p) {
+            const ShadowCertificate& c = certificates_[p];
+            const ShadowState& s = history_[static_cast<std::size_t>(p)].shadow;
+            const double clock = clock_[i] + clock_[nl.partner[p]];
+            count += clock < c.expiry && clock < c.reference_expiry && s.ref_body >= 0 &&
+                             c.reference == s.ref_body * soa_width + s.ref_edge
+                         ? 1
+                         : 0;
+        }
+    return count;
+}
+
 inline void PolygonShadowPair::advance_clock(std::size_t i, double rho, double arm) {
     const Grains& g = sim_.grains;
     const double r = std::max(bound_[i], clock_size_[i] * rho);

@@ -84,6 +84,9 @@ public:
     /// Neighbour pairs whose next narrow phase runs on a certificate (two edges evaluated
     /// instead of all, ShadowCertificate).
     std::size_t certified_pairs() const;
+    /// Of those, the pairs whose next search evaluates no edge at all (the reference edge
+    /// certified too, ShadowCertificate::reference).
+    std::size_t reference_certified_pairs() const;
     /// Off: the full search at every step (no motion clocks). The answers are the same bit for
     /// bit either way; this exists to check that they are.
     void use_certificates(bool on) { certify_ = on; }

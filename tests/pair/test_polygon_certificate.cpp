@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstring>
 #include <memory>
 #include <random>
@@ -43,7 +45,7 @@ TEST(PolygonShadowCertificate, TrajectoryIsTheFullSearchOneBitForBit) {
     Pile with(true), without(false);
     with.setup();
     without.setup();
-    std::size_t most_certified = 0, contacts_then = 0;
+    std::size_t most_certified = 0, contacts_then = 0, most_reference = 0;
     for (int block = 0; block < 40; ++block) {
         with.step(500);
         without.step(500);
@@ -52,6 +54,9 @@ TEST(PolygonShadowCertificate, TrajectoryIsTheFullSearchOneBitForBit) {
             contacts_then = with.poly().spring_count();
         }
         EXPECT_EQ(without.poly().certified_pairs(), 0u);
+        EXPECT_EQ(without.poly().reference_certified_pairs(), 0u);
+        EXPECT_LE(with.poly().reference_certified_pairs(), with.poly().certified_pairs());
+        most_reference = std::max(most_reference, with.poly().reference_certified_pairs());
     }
     const Grains &a = with.sim.grains, &b = without.sim.grains;
     ASSERT_EQ(a.count(), b.count());
@@ -65,6 +70,10 @@ TEST(PolygonShadowCertificate, TrajectoryIsTheFullSearchOneBitForBit) {
     // has one or two).
     EXPECT_GT(most_certified, contacts_then / 3);
     EXPECT_GT(most_certified, 20u);
+    // and most of them evaluate no edge at all (ShadowCertificate::reference): the trajectory
+    // above is the full search's with them.
+    EXPECT_GT(most_reference, most_certified / 2);
     RecordProperty("certified_pairs", static_cast<int>(most_certified));
     RecordProperty("points_then", static_cast<int>(contacts_then));
+    RecordProperty("reference_certified_pairs", static_cast<int>(most_reference));
 }

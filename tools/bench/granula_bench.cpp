@@ -384,8 +384,10 @@ int main(int argc, char** argv) try {
     }
     if (kind == "hex") {
         if (const auto* poly = dynamic_cast<const PolygonShadowPair*>(sim.pair.get()))
-            std::cout << fmt::format("narrow phase: {} of {} neighbour pairs certified\n",
-                                     poly->certified_pairs(), sim.neighbors.pair_count());
+            std::cout << fmt::format("narrow phase: {} of {} neighbour pairs certified, {} with "
+                                     "their reference edge too\n",
+                                     poly->certified_pairs(), sim.neighbors.pair_count(),
+                                     poly->reference_certified_pairs());
         const ContactCount c = count_contacts(sim);
         std::cout << fmt::format("contacts: {} grain-grain points in {} pairs ({} edge-edge), {} "
                                  "wall points, z = {:.3f}; {} neighbour pairs\n",
