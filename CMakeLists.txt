@@ -91,7 +91,7 @@ if(GRANULA_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Benchmark driver (tools/bench): not a test; see tools/bench/README.md.
+# Benchmark driver (tools/bench): not a test; see doc/validation/benchmark.md.
 add_executable(granula_bench tools/bench/granula_bench.cpp $<TARGET_OBJECTS:granula_styles>)
 target_link_libraries(granula_bench PRIVATE granula_core granula_vtk ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS granula_bench MODULES ${VTK_LIBRARIES})
