@@ -43,7 +43,9 @@
 // gap only the two candidates can hold the largest separation, and the search evaluates them
 // alone (12 dot products). The answer is the full search's, bit for bit: the skipped edges are
 // provably below both. In a dense packing nearly every contacting pair runs on one. The incident
-// edge is certified the same way against the polygons' turn (ShadowCertificate::incident).
+// edge is certified the same way against the polygons' turn (ShadowCertificate::incident), and
+// the larger candidate against the other and alert (ShadowCertificate::reference): while it is
+// last step's reference edge, no edge is evaluated at all.
 // Measured figures: doc/validation/benchmark.md (polygons).
 #include "contact/ContactTable.h"
 #include "core/Vec2.h"

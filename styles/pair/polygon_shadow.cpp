@@ -21,17 +21,6 @@ namespace {
 constexpr const char* style_name = "polygon/shadow";
 constexpr std::uint32_t state_magic = 0x50534831u; // "PSH1": guards against a foreign buffer
 
-/// apply_pair_force (src/contact/PairForces.h), the same operations in the same order, forced
-/// inline: GCC outlines the shared one from this pair loop (specialised by point count), where a
-/// call per point costs what its body does. Forcing it in the shared header instead changed the
-/// inlining in pair_style clump (its disc benchmark 30% slower).
-[[gnu::always_inline]] inline void add_point_force(Grains& g, int i, int j, Vec2 x, Vec2 F) {
-    g.f[i] -= F;
-    g.f[j] += F;
-    g.torque[i] -= cross(x - g.x[i], F);
-    g.torque[j] += cross(x - g.x[j], F);
-}
-
 /// Body-frame coordinates of world point x in a grain at c with rotation (cos, sin).
 inline Vec2 to_body(Vec2 x, Vec2 c, Vec2 rot) {
     return rotate(x - c, rot.x, -rot.y);
