@@ -17,7 +17,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <span>
 #include <vector>
 
 namespace granula {
@@ -152,71 +151,6 @@ private:
     std::vector<Record> records_;
     std::vector<OverflowSpring> overflow_, overflow_previous_;
     std::size_t size_ = 0;
-};
-
-/// The grain-wall springs of pair_style polygon/shadow, slot = 4 * grain + side, with the part of
-/// ContactHistory's interface the style uses. A step clears only the slots the step before last
-/// wrote (the grains at the walls, a few hundred), not 2 x 4N counters: every counter is zero but
-/// those of the slots in `written`, which lists them.
-class WallSpringHistory {
-public:
-    /// Starts a step with `slots` slots: last step's springs become the previous ones (none
-    /// survive a change of the slot count).
-    void begin_step(std::size_t slots) {
-        prev_.swap(cur_);
-        prev_begin_.swap(cur_begin_);
-        prev_count_.swap(cur_count_);
-        prev_written_.swap(cur_written_);
-        if (prev_count_.size() != slots) {
-            prev_.clear();
-            prev_begin_.assign(slots, 0);
-            prev_count_.assign(slots, 0);
-            prev_written_.clear();
-        }
-        if (cur_count_.size() != slots) {
-            cur_begin_.assign(slots, 0);
-            cur_count_.assign(slots, 0);
-        } else {
-            for (std::uint32_t slot : cur_written_) cur_count_[slot] = 0;
-        }
-        cur_written_.clear();
-        cur_.clear();
-    }
-    std::span<const Spring> previous(std::size_t slot) const {
-        if (prev_count_[slot] == 0) return {};
-        return {prev_.data() + prev_begin_[slot], prev_count_[slot]};
-    }
-    /// Writes a spring of `slot`; all springs of a slot must be written consecutively.
-    void store(std::size_t slot, const Spring& s) {
-        if (cur_count_[slot] == 0) {
-            cur_begin_[slot] = static_cast<std::uint32_t>(cur_.size());
-            cur_written_.push_back(static_cast<std::uint32_t>(slot));
-        }
-        cur_.push_back(s);
-        ++cur_count_[slot];
-    }
-    void clear() { *this = WallSpringHistory{}; }
-    std::size_t size() const { return cur_.size(); }
-
-    // Restart support: the springs written last step, and their slots (a slot's begin means
-    // nothing when its count is 0).
-    const std::vector<Spring>& current() const { return cur_; }
-    const std::vector<std::uint32_t>& current_begin() const { return cur_begin_; }
-    const std::vector<std::uint32_t>& current_count() const { return cur_count_; }
-    void set_current(std::vector<Spring> springs, std::vector<std::uint32_t> begin,
-                     std::vector<std::uint32_t> count) {
-        cur_ = std::move(springs);
-        cur_begin_ = std::move(begin);
-        cur_count_ = std::move(count);
-        cur_written_.clear();
-        for (std::size_t slot = 0; slot < cur_count_.size(); ++slot)
-            if (cur_count_[slot] > 0) cur_written_.push_back(static_cast<std::uint32_t>(slot));
-    }
-
-private:
-    std::vector<Spring> prev_, cur_;
-    std::vector<std::uint32_t> prev_begin_, prev_count_, cur_begin_, cur_count_;
-    std::vector<std::uint32_t> prev_written_, cur_written_; ///< slots with a count, per buffer
 };
 
 } // namespace granula

@@ -19,9 +19,8 @@
 // narrow phase's state and the pair's first two springs, rewritten in place each step (a third
 // or fourth spring, from a deep fallback, in an overflow list); records follow their pairs
 // through rebuilds, and the restart data keys springs by grain tags as before. Grain-wall springs
-// are kept by slot (4 x grain + side) in a WallSpringHistory, which clears only the slots last
-// written. The damping coefficient of each pair is cached until the list, a
-// mass or the law changes.
+// are kept by slot (4 x grain + side) in a ContactHistory. The damping coefficient of each pair
+// is cached until the list, a mass or the law changes.
 // normal edge (default, Mode B'): each end is a vertex against an edge, its depth and force are
 //   measured along that edge's normal: the force is -grad(k_n h^2/2), energy is conserved.
 // normal common (Mode A, LMGC90): both ends use the reference edge's normal.
@@ -133,8 +132,8 @@ private:
     double alert_ = 0.0;
     double hysteresis_ = -1.0; ///< < 0: the geometry's default (1e-6 x reference edge length)
 
-    PolygonPairHistory history_;     ///< per neighbour pair: narrow-phase state and springs
-    WallSpringHistory wall_history_; ///< grain-wall springs, slot = 4 * grain + side
+    PolygonPairHistory history_;  ///< per neighbour pair: narrow-phase state and springs
+    ContactHistory wall_history_; ///< grain-wall springs, slot = 4 * grain + side
     /// Per neighbour pair, g_n = 2 zeta sqrt(k_n m_eff) of the law, kept until the list, a mass
     /// or the law changes (the pair loop then waits for no division or square root).
     std::vector<double> pair_damping_;
