@@ -299,7 +299,8 @@ template <bool Padded>
                                        : separation(pj, watch_j, pi);
         }
         if (!certified) {
-            // Every edge of both (padding gives -infinity): the brute-force answer, no branches.
+            // Every edge of both (a padding edge repeats edge 0, which wins the tie): the
+            // brute-force answer, no branches.
             double s12[2 * soa_width];
             double* si = s12;
             double* sj = s12 + soa_width;
@@ -370,7 +371,7 @@ template <bool Padded>
 
     // 3. Incident edge: the most anti-parallel normal (ties: lower index).
     int e = -1;
-    if constexpr (Padded) { // the largest of -n.N_m over the padded block: padding gives -0
+    if constexpr (Padded) { // the largest of -n.N_m over the padded block (padding: edge 0's)
         // Each -n.N_m moves by at most the turn of both polygons: while they have turned by
         // less than half the gap to the runner-up, last search's edge is still the largest.
         const double turn = pi.soa[soa_clock + 1] + pj.soa[soa_clock + 1];
@@ -382,8 +383,7 @@ template <bool Padded>
             double d[soa_width];
             for (int m = 0; m < soa_width; ++m)
                 d[m] = -(n.x * I.soa[2 * soa_width + m] + n.y * I.soa[3 * soa_width + m]);
-            e = first_largest(d);
-            if (e >= I.n) e = -1; // only when no real edge faces away (not a polygon): the loop
+            e = first_largest(d); // a padding edge ties with edge 0, which comes first
             if (certificate != nullptr && e >= 0) {
                 double runner_up = -infinity;
                 for (int m = 0; m < I.n; ++m)
