@@ -191,7 +191,8 @@ struct ContactCount {
 };
 
 ContactCount count_contacts(Simulation& sim) {
-    sim.add_compute(std::make_unique<ContactRecorder>(sim));
+    if (sim.find_compute("bench_contacts") == nullptr) // --record added it already
+        sim.add_compute(std::make_unique<ContactRecorder>(sim));
     sim.run(1, true, false);
     ContactCount c;
     std::set<std::pair<int, int>> pairs, ee;
