@@ -157,7 +157,8 @@ double cpu_seconds() {
 /// A compute that only asks the pair style to fill the contact table (--record).
 class ContactRecorder : public Compute {
 public:
-    explicit ContactRecorder(Simulation& sim) : Compute(sim, "bench_contacts", "all") {}
+    static constexpr const char* recorder_id = "bench_contacts";
+    explicit ContactRecorder(Simulation& sim) : Compute(sim, recorder_id, "all") {}
     bool needs_contacts() const override { return true; }
 };
 
@@ -191,7 +192,7 @@ struct ContactCount {
 };
 
 ContactCount count_contacts(Simulation& sim) {
-    if (sim.find_compute("bench_contacts") == nullptr) // --record added it already
+    if (sim.find_compute(ContactRecorder::recorder_id) == nullptr) // --record added it already
         sim.add_compute(std::make_unique<ContactRecorder>(sim));
     sim.run(1, true, false);
     ContactCount c;
