@@ -85,6 +85,11 @@ public:
 
     /// This fix integrates the grains' equations of motion (at most one per grain).
     virtual bool integrates() const { return false; }
+    /// After the forces of `step` this fix evaluates variables or computes, or may end the run
+    /// (so that a thermo line follows): the pair style then records that step's contact table,
+    /// which it otherwise writes only on the steps that output reads (Simulation::
+    /// contacts_needed_on). Asked before the step's forces; the default: never.
+    virtual bool reads_output_on(long long /*step*/) const { return false; }
     /// Output for thermo, variables and fix ave/time: f_ID and f_ID[i] (1-based).
     virtual std::optional<double> scalar() { return std::nullopt; }
     virtual std::size_t vector_size() const { return 0; }

@@ -153,15 +153,17 @@ double Simulation::critical_timestep() const {
 void Simulation::init() {
     ++serial;
     for (int h = 0; h < 6; ++h) hook_[h].clear();
-    contacts.record = false;
+    contacts_wanted_ = false;
     for (auto& c : computes) {
         c->init();
-        contacts.record = contacts.record || c->needs_contacts();
+        contacts_wanted_ = contacts_wanted_ || c->needs_contacts();
     }
     for (auto& d : dumps) {
         d->init();
-        contacts.record = contacts.record || d->needs_contacts();
+        contacts_wanted_ = contacts_wanted_ || d->needs_contacts();
     }
+    // A setup (the run's first forces), and a pair computed outside a run, record it.
+    contacts.record = contacts_wanted_;
     if (pair) pair->init();
     for (auto& f : fixes) {
         f->init();
@@ -224,6 +226,19 @@ void Simulation::setup() {
     needs_setup_ = false;
 }
 
+bool Simulation::contacts_needed_on(long long s) const {
+    if (!contacts_wanted_) return false;
+    if (record_contacts_every_step || record_next_step_ || s >= run_last) return true;
+    if (thermo.every > 0 && s % thermo.every == 0) return true;
+    for (const auto& d : dumps)
+        if (d->needs_contacts() && d->every > 0 && s % d->every == 0) return true;
+    const RestartSchedule& plan = restart_schedule;
+    if (plan.every > 0 && !plan.files.empty() && s % plan.every == 0) return true;
+    for (const auto& f : fixes)
+        if (f->reads_output_on(s)) return true;
+    return false;
+}
+
 void Simulation::integrate_walls() {
     for (auto& w : box.wall) w.position += w.velocity * dt;
 }
@@ -247,6 +262,8 @@ void Simulation::step_once() {
         w.contacts = 0;
     }
     for (Fix* f : hook_[2]) f->pre_force();
+    contacts.record = contacts_needed_on(step);
+    record_next_step_ = false;
     if (pair) pair->compute();
     for (Fix* f : hook_[3]) f->post_force();
     for (Fix* f : hook_[4]) f->final_integrate();
@@ -398,12 +415,23 @@ void Simulation::run(long long n, bool pre, bool post) {
             d->last_written = step;
         }
     if (const int signal = signals::pending_stop()) stop_on_signal(signal);
-    while (step < run_last && !stop_requested) {
+    const auto advance = [&] {
         step_once();
         output_step();
         restart::write_periodic(*this);
         progress.update(step, out);
-        if (const int signal = signals::pending_stop()) stop_on_signal(signal);
+    };
+    while (step < run_last && !stop_requested) {
+        advance();
+        if (const int signal = signals::pending_stop()) {
+            // The stop's thermo line and restart file read the contact table: when this step
+            // did not record it, the run stops after one more step that does.
+            if (contacts_wanted_ && contacts.step != step && step < run_last) {
+                record_next_step_ = true;
+                advance();
+            }
+            stop_on_signal(signal);
+        }
     }
     if (thermo.last_step != step) thermo.line(*this);
     for (auto& d : dumps) d->finish(); // the run's files are whole when it returns

@@ -77,6 +77,17 @@ public:
     /// Set by a fix (halt) or a signal: the run ends after the current step.
     bool stop_requested = false;
 
+    // --- the contact table (ContactTable) ------------------------------------------------------
+    /// Whether the pair style records the contact table on `step` of the current run: only when
+    /// a compute or dump reads it (init) and something reads output after that step's forces:
+    /// the run's first (setup) and last steps, thermo and contact-dump steps, periodic restarts,
+    /// and fixes that evaluate variables then (Fix::reads_output_on). Elsewhere the table keeps
+    /// the last recorded step, and a contact compute read on another step is an error
+    /// (require_current), never a stale value.
+    bool contacts_needed_on(long long step) const;
+    /// Records the table on every step (benchmarks of its cost, checks of the schedule).
+    bool record_contacts_every_step = false;
+
     // --- output and references -----------------------------------------------------------------
     Output& out;
     Thermo thermo;
@@ -128,6 +139,8 @@ private:
     void stop_on_signal(int signal);
     std::vector<Fix*> hook_[6];
     bool needs_setup_ = true;
+    bool contacts_wanted_ = false;         ///< some compute or dump reads the contact table (init)
+    bool record_next_step_ = false;        ///< a signal stop waits for one recorded step
     double checked_kinetic_energy_ = -1.0; ///< at the previous check_state (energy growth)
 };
 

@@ -144,6 +144,9 @@ public:
         }
     }
     void setup() override { end_of_step(); }
+    // Samples (variables, computes) on step nvalid_ only; it is past the current step whenever
+    // the next step's forces are computed.
+    bool reads_output_on(long long step) const override { return step == nvalid_; }
 
     void end_of_step() override {
         const long long step = sim_.step;

@@ -99,6 +99,9 @@ public:
             throw InputError("fix biaxial: cannot derive a default vmax: give 'vmax V'");
     }
 
+    // A stress given as a variable is evaluated after the forces of every step.
+    bool reads_output_on(long long /*step*/) const override { return target_.is_variable(); }
+
     void post_force() override {
         Box& box = sim_.box;
         const double v = 0.5 * edot_ * h0_;

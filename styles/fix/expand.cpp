@@ -55,6 +55,9 @@ public:
         if (walls_ == 0) throw InputError("fix expand needs walls: its target is a wall stress");
     }
 
+    // Reaching the target ends the run on whatever step it happens (a thermo line follows).
+    bool reads_output_on(long long /*step*/) const override { return !done_; }
+
     void end_of_step() override {
         if (done_) return;
         if (mean_wall_stress() >= target_) return stop();

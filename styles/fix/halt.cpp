@@ -82,6 +82,9 @@ public:
                              "'");
     }
 
+    // The condition is a variable or formula, which may read any compute.
+    bool reads_output_on(long long step) const override { return step % nevery == 0; }
+
     void end_of_step() override {
         last_ = evaluate();
         if (!holds(last_)) return;

@@ -99,6 +99,9 @@ public:
                              "pair style): give 'vmax V'");
     }
 
+    // A stress given as a variable is evaluated after the forces of every step.
+    bool reads_output_on(long long /*step*/) const override { return target_.is_variable(); }
+
     // The wall forces of this step are complete: set the velocities the walls move with next.
     void post_force() override {
         const double s = target_.now(sim_);

@@ -6,7 +6,10 @@
 //   granula_bench hex   FILE.data [steps] [repeats]   Granula data (write_data): polygons, in the
 //                       box of walls they were packed in (tools/bench/prepare_hex_data)
 //   options: --mu M      friction (default 0.5, as the LAMMPS decks; 0 = frictionless path)
-//            --record    also fill the contact table every step (what a compute/dump costs)
+//            --record    also fill the contact table every step (what a compute or dump read
+//                        on every step costs)
+//            --thermo N  z* (compute coordination) in a thermo line every N steps, as a study
+//                        deck has: the table is recorded on those steps only
 //            --replicate R  discs: tile the periodic packing R x R (scaling: R = 4 is 80,000)
 //            --as-clumps discs through the general clump kernel (what the disc path saves)
 //            --normal edge|common  hex: the polygon force direction (default edge)
@@ -291,6 +294,7 @@ int main(int argc, char** argv) try {
     std::vector<std::string> positional;
     double mu = 0.5;
     bool record = false, as_clumps = false, narrow = false;
+    long long thermo_every = 0; // --thermo N
     std::string normal = "edge";
     int replicate = 1; // discs: tile the periodic packing R x R times (LAMMPS's replicate)
     for (int a = 3; a < argc; ++a) {
@@ -299,6 +303,8 @@ int main(int argc, char** argv) try {
             mu = std::atof(argv[++a]);
         else if (arg == "--record")
             record = true;
+        else if (arg == "--thermo" && a + 1 < argc)
+            thermo_every = std::atoll(argv[++a]);
         else if (arg == "--replicate" && a + 1 < argc)
             replicate = std::atoi(argv[++a]);
         else if (arg == "--narrow")
@@ -361,7 +367,15 @@ int main(int argc, char** argv) try {
         add_walls_around(sim, 0.05);
         setup_physics(sim, mu);
     }
-    if (record) sim.add_compute(std::make_unique<ContactRecorder>(sim));
+    if (record) { // every step, as a compute read on every step would have it
+        sim.add_compute(std::make_unique<ContactRecorder>(sim));
+        sim.record_contacts_every_step = true;
+    }
+    if (thermo_every > 0) { // thermo goes to the screen, which is off
+        in.one("compute bench_z all coordination");
+        in.one("thermo_style custom step c_bench_z");
+        in.one(fmt::format("thermo {}", thermo_every));
+    }
     sim.run(2000, true, false); // warm-up: springs formed, caches warm
     if (narrow) {
         if (kind != "hex") throw InputError("--narrow is for the hex scene");
