@@ -12,13 +12,11 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -161,13 +159,6 @@ TEST(ContactSchedule, OnlyTheStepsThatReadOutput) {
     EXPECT_TRUE(f.sim().contacts.points.empty());
 }
 
-std::string read_text(const fs::path& p) {
-    std::ifstream in(p);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 TEST(ContactSchedule, SignalStopWaitsForARecordedStep) {
     TempDir dir("contact-schedule-signal");
     // z* in thermo every 10^6 steps and a checkpoint every 500: Ctrl-C lands on a step that did
@@ -177,10 +168,7 @@ TEST(ContactSchedule, SignalStopWaitsForARecordedStep) {
                                                         "restart 500 ck.*.restart\n"
                                                         "run 1000000000\n");
     ASSERT_GT(pid, 0);
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (!fs::exists(dir.path / "ck.500.restart") && std::chrono::steady_clock::now() < end)
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    ASSERT_TRUE(fs::exists(dir.path / "ck.500.restart")) << read_text(dir.path / "log.txt");
+    ASSERT_TRUE(wait_for_file(dir.path / "ck.500.restart", 60)) << read_text(dir.path / "log.txt");
     kill(pid, SIGINT);
     const int status = wait_status(pid, 60);
     ASSERT_NE(status, -1) << "the child did not stop";

@@ -78,30 +78,21 @@ TEST(FailureHandling, UnstableTimeStepIsCaught) {
     EXPECT_EQ(reader.sim().grains.count(), 40u);
 }
 
-std::string read_text(const fs::path& p) {
-    std::ifstream in(p);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 void expect_clean_stop(int signal, const char* name) {
     TempDir dir(name);
     const pid_t pid =
         test::start_granula(dir.path, scene(2e-5) + "restart 500 ck.*.restart\nrun 1000000000\n");
     ASSERT_GT(pid, 0);
     // Running: the first checkpoint exists (the handlers are installed before the deck runs).
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (!fs::exists(dir.path / "ck.500.restart") && std::chrono::steady_clock::now() < end)
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    ASSERT_TRUE(fs::exists(dir.path / "ck.500.restart")) << read_text(dir.path / "log.txt");
+    ASSERT_TRUE(test::wait_for_file(dir.path / "ck.500.restart", 60))
+        << test::read_text(dir.path / "log.txt");
     kill(pid, signal);
     const int status = test::wait_status(pid, 60);
     ASSERT_NE(status, -1) << "the child did not stop on " << name;
     ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping cleanly";
     EXPECT_NE(WEXITSTATUS(status), 0);
 
-    const std::string log = read_text(dir.path / "log.txt");
+    const std::string log = test::read_text(dir.path / "log.txt");
     const std::string marker = std::string("Interrupted by ") + name + " at step ";
     const auto at = log.find(marker);
     ASSERT_NE(at, std::string::npos) << log;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -27,6 +28,22 @@ inline pid_t start_granula(const std::filesystem::path& dir, const std::string& 
         _exit(127);
     }
     return pid;
+}
+
+/// Waits until `file` exists (a child's first checkpoint, say); false after `seconds`.
+inline bool wait_for_file(const std::filesystem::path& file, double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (!std::filesystem::exists(file) && std::chrono::steady_clock::now() < end)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return std::filesystem::exists(file);
+}
+
+/// A file's whole text ("" when it cannot be read): a child's log, for failure messages.
+inline std::string read_text(const std::filesystem::path& file) {
+    std::ifstream in(file);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
 }
 
 /// The child's wait status, or -1 (after killing it) when it has not ended within `seconds`:
