@@ -30,12 +30,13 @@ def pc():
     return int(gdb.parse_and_eval("$pc"))
 
 
+# The marker: the first prefetch in the function's code after its entry, where the breakpoint
+# stopped (the loop's prefetch of the partner).
 marker = None
-for _ in range(20000):
-    if arch.disassemble(pc())[0]["asm"].startswith("prefetch"):
-        marker = pc()
+for ins in arch.disassemble(pc(), pc() + 65536, 20000):
+    if ins["asm"].startswith("prefetch"):
+        marker = ins["addr"]
         break
-    gdb.execute("stepi", to_string=True)
 if marker is None:
     raise gdb.GdbError("pair_trace: no prefetch in the pair loop")
 gdb.execute("break *%d" % marker)
