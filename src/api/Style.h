@@ -176,6 +176,8 @@ public:
     const std::string& id() const { return id_; }
     int every = 1;
     long long last_written = -1;
+    /// A snapshot is due on `step` (a multiple of every).
+    bool due(long long step) const { return every > 0 && step % every == 0; }
 
 protected:
     Simulation& sim_;

@@ -23,6 +23,8 @@ class Thermo {
 public:
     Thermo();
     int every = 0; ///< 0: only the first and last step of a run
+    /// A line is due on `step` by the interval (the run's first and last lines come anyway).
+    bool due(long long step) const { return every > 0 && step % every == 0; }
     /// thermo_style custom kw kw ... (also "one" as LAMMPS's preset)
     void set_style(const Args& args);
     /// thermo_modify keyword value ... (format, norm, flush)

@@ -582,7 +582,7 @@ std::string next_checkpoint_name(Simulation& sim) {
 
 std::string write_periodic(Simulation& sim) {
     const auto& plan = sim.restart_schedule;
-    if (plan.every <= 0 || plan.files.empty() || sim.step % plan.every != 0) return {};
+    if (!plan.due(sim.step)) return {};
     if (plan.last_step == sim.step) return {};
     const std::string name = next_checkpoint_name(sim);
     write_file(sim, name);

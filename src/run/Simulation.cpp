@@ -229,11 +229,9 @@ void Simulation::setup() {
 bool Simulation::contacts_needed_on(long long s) const {
     if (!contacts_wanted_) return false;
     if (record_contacts_every_step || record_next_step_ || s >= run_last) return true;
-    if (thermo.every > 0 && s % thermo.every == 0) return true;
+    if (thermo.due(s) || restart_schedule.due(s)) return true;
     for (const auto& d : dumps)
-        if (d->needs_contacts() && d->every > 0 && s % d->every == 0) return true;
-    const RestartSchedule& plan = restart_schedule;
-    if (plan.every > 0 && !plan.files.empty() && s % plan.every == 0) return true;
+        if (d->needs_contacts() && d->due(s)) return true;
     for (const auto& f : fixes)
         if (f->reads_output_on(s)) return true;
     return false;
@@ -317,11 +315,11 @@ void Simulation::stop_on_signal(int signal) {
 
 void Simulation::output_step() {
     for (auto& d : dumps)
-        if (d->every > 0 && step % d->every == 0 && d->last_written != step) {
+        if (d->due(step) && d->last_written != step) {
             d->write();
             d->last_written = step;
         }
-    if (thermo.every > 0 && step % thermo.every == 0) thermo.line(*this);
+    if (thermo.due(step)) thermo.line(*this);
 }
 
 void Simulation::check_state() {
@@ -410,7 +408,7 @@ void Simulation::run(long long n, bool pre, bool post) {
     thermo.header(*this);
     thermo.line(*this);
     for (auto& d : dumps)
-        if (d->every > 0 && step % d->every == 0 && d->last_written != step) {
+        if (d->due(step) && d->last_written != step) {
             d->write();
             d->last_written = step;
         }

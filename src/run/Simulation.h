@@ -125,6 +125,8 @@ public:
         std::vector<std::string> files; ///< one name (`*` = step) or two that alternate
         std::size_t next = 0;           ///< which of two files comes next
         long long last_step = -1;       ///< the step last checkpointed
+        /// A checkpoint is due on `step`.
+        bool due(long long step) const { return every > 0 && !files.empty() && step % every == 0; }
     } restart_schedule;
     /// Set by read_restart: the next setup reuses the saved forces (bit-identical continuation)
     /// when the state still has this fingerprint, i.e. the deck changed nothing that moves grains.
