@@ -25,17 +25,19 @@ struct ContactForce {
     bool sliding = false;
 };
 
-/// Force on j at one contact point. `h` overlap (> 0), `vrel` velocity of j's material point
-/// relative to i's, `n` unit normal from i to j, `gn` damping coefficient, `xi` the tangential
-/// spring (updated in place; ignored when the law is frictionless).
-inline ContactForce contact_force(const ContactLaw& law, double h, Vec2 n, Vec2 vrel, double gn,
-                                  double& xi, double dt, bool frictional) {
+/// Force on j at one contact point, from the point's rates. `h` overlap (> 0), `hdot` its rate
+/// (-vrel.n), `vt` the tangential relative velocity (vrel.perp(n)), `gn` damping coefficient,
+/// `xi` the tangential spring (updated in place; ignored when the law is frictionless).
+/// Inlined by force: it runs for every contact point, and a call would put the caller's
+/// registers on the stack.
+[[gnu::always_inline]] inline ContactForce contact_force_from_rates(const ContactLaw& law, double h,
+                                                                    double hdot, double vt,
+                                                                    double gn, double& xi,
+                                                                    double dt, bool frictional) {
     ContactForce out;
-    const double hdot = -dot(vrel, n);
     out.fn = law.kn * h + gn * hdot;
     if (out.fn < 0.0) out.fn = 0.0;
     if (frictional) {
-        const double vt = dot(vrel, perp(n));
         xi += vt * dt;
         double ft = -law.kt * xi;
         const double cap = law.mu * out.fn;
@@ -47,6 +49,16 @@ inline ContactForce contact_force(const ContactLaw& law, double h, Vec2 n, Vec2 
         out.ft = ft;
     }
     return out;
+}
+
+/// Force on j at one contact point. `h` overlap (> 0), `vrel` velocity of j's material point
+/// relative to i's, `n` unit normal from i to j, `gn` damping coefficient, `xi` the tangential
+/// spring (updated in place; ignored when the law is frictionless).
+[[gnu::always_inline]] inline ContactForce contact_force(const ContactLaw& law, double h, Vec2 n,
+                                                         Vec2 vrel, double gn, double& xi,
+                                                         double dt, bool frictional) {
+    return contact_force_from_rates(law, h, -dot(vrel, n), frictional ? dot(vrel, perp(n)) : 0.0,
+                                    gn, xi, dt, frictional);
 }
 
 } // namespace granula

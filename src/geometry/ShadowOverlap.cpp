@@ -19,12 +19,6 @@ struct Axis {
     int edge = 0;
 };
 
-/// normal[k].vertex[k] of a padded block: what set_soa_edge's dot(normal, vertex) was, the same
-/// products and sum on the same doubles.
-inline double edge_offset(const double* block, int k) {
-    return block[2 * soa_width + k] * block[k] + block[3 * soa_width + k] * block[soa_width + k];
-}
-
 // The polygon's data, from the padded block when there is one: a pair that reads only the two
 // blocks touches ~10 cache lines instead of ~20 spread over five arrays (the scene's pair loop
 // is bound by those misses). The values are the same doubles either way.
@@ -42,13 +36,7 @@ template <bool Padded = false> inline double length_at(const PolygonView& p, int
 
 /// Separation of b's vertices from edge k of a.
 inline double separation(const PolygonView& a, int k, const PolygonView& b) {
-    if (a.soa != nullptr && b.soa != nullptr) { // the same arithmetic on the same values
-        const double nx = a.soa[2 * soa_width + k], ny = a.soa[3 * soa_width + k];
-        double m = nx * b.soa[0] + ny * b.soa[soa_width];
-        for (int w = 1; w < soa_width; ++w) // padding repeats vertex 0: the minimum is unchanged
-            m = std::min(m, nx * b.soa[w] + ny * b.soa[soa_width + w]);
-        return m - edge_offset(a.soa, k);
-    }
+    if (a.soa != nullptr && b.soa != nullptr) return padded_separation(a.soa, k, b.soa);
     const Vec2 nk = normal_at(a, k);
     double m = dot(nk, vertex_at(b, 0));
     for (int w = 1; w < b.n; ++w) m = std::min(m, dot(nk, vertex_at(b, w)));

@@ -461,36 +461,153 @@ PolygonShadowPair::pair_points(const PairArrays& a, const ShadowPoint* pts, int 
 }
 
 template <bool Friction, bool Record>
+[[gnu::always_inline]] inline bool
+PolygonShadowPair::certified_pair_points(const PairArrays& a, const ContactEnd& lo,
+                                         const ContactEnd& hi, int i, int j, std::size_t p,
+                                         double gn, double spring_dt, PairTally& tally) {
+    PolygonPairHistory::Record& rec = history_[p];
+    const bool lo_in = lo.h > 0.0, hi_in = hi.h > 0.0;
+    const int count = (lo_in ? 1 : 0) + (hi_in ? 1 : 0);
+    double xi0 = 0.0, xi1 = 0.0;
+    if constexpr (Friction) {
+        // match_in_order's test: the penetrating points carry the inline springs' features, in
+        // order (a spring that dies last is fine: the record keeps the first ones).
+        const std::uint32_t id0 = lo_in ? lo.id : hi.id;
+        if (rec.springs > PolygonPairHistory::inline_springs || count > rec.springs ||
+            rec.feature[0] != id0 || (count == 2 && rec.feature[1] != hi.id))
+            return false;
+        xi0 = rec.xi[0];
+        xi1 = rec.xi[1];
+    }
+    // pair_points' arithmetic, point by point in the same order, on values in registers
+    // (PackedVec2: the same operations as Vec2's, so the same forces bit for bit).
+    const ContactLaw& law = coeff_.grain;
+    ContactLaw point_law = law;
+    if constexpr (Friction) point_law.mu = pair_friction(sim_.grains, i, j, law.mu, mu_override_);
+    const PackedVec2 ci = load(a.x[i]), cj = load(a.x[j]);
+    const double rmin = std::min(a.bound[i], a.bound[j]);
+    const double deep_h = 0.05 * rmin;
+    const double cos_i = a.cos[i], sin_i = a.sin[i];
+    const PackedVec2 vi = load(a.v[i]), vj = load(a.v[j]);
+    const double wi = a.omega[i], wj = a.omega[j];
+    PackedVec2 fi = load(a.f[i]), fj = load(a.f[j]);
+    double ti = a.torque[i], tj = a.torque[j];
+    double hmax = 0.0;
+    const ContactType type = count == 2 ? ContactType::edge_edge : ContactType::corner_edge;
+    const auto point = [&](const ContactEnd& q, int rank, double xi)
+        __attribute__((always_inline)) {
+        const PackedVec2 ri = q.x - ci, rj = q.x - cj;
+        const PackedVec2 vrel = (vj + cross(wj, rj)) - (vi + cross(wi, ri));
+        const ContactForce cf = contact_force_from_rates(point_law, q.h, -dot(vrel, q.n),
+                                                         Friction ? dot(vrel, perp(q.n)) : 0.0, gn,
+                                                         xi, spring_dt, Friction);
+        if constexpr (Friction) // to_body: rotated by the grain's inverse rotation
+            PolygonPairHistory::set_inline(rec, rank, q.id, xi, unpack(rotate(ri, cos_i, -sin_i)));
+        const PackedVec2 F = cf.fn * q.n + cf.ft * perp(q.n);
+        fi = fi - F;
+        fj = fj + F;
+        ti -= cross(ri, F);
+        tj += cross(rj, F);
+        hmax = std::max(hmax, q.h);
+        tally.deep += q.h > deep_h ? 1 : 0;
+        if constexpr (Record)
+            sim_.contacts.points.push_back(
+                ContactPoint{i, j, q.id, unpack(q.x), unpack(q.n), q.h, cf.fn, cf.ft, type,
+                             static_cast<std::uint8_t>(count), cf.sliding});
+    };
+    if (lo_in) point(lo, 0, xi0);
+    if (hi_in) point(hi, count - 1, count == 2 ? xi1 : xi0);
+    if constexpr (Friction) history_.end_inline(rec, count);
+    store(a.f[i], fi);
+    store(a.f[j], fj);
+    a.torque[i] = ti;
+    a.torque[j] = tj;
+    tally.overlap = hmax / rmin;
+    return true;
+}
+
+template <bool Friction, bool Record>
 [[gnu::noinline]] PolygonShadowPair::PairTally
 PolygonShadowPair::deep_pair_points(PairArrays a, const ShadowPoint* pts, int count, int i, int j,
                                     std::size_t p, double gn, double spring_dt) {
     return pair_points<Friction, Record, 0>(a, pts, count, i, j, p, gn, spring_dt);
 }
 
+template <bool Friction, bool Record>
+[[gnu::noinline]] PolygonShadowPair::PairTally
+PolygonShadowPair::certified_pair(const PairArrays& a, const double* bi, int ni, int i, int j,
+                                  std::size_t slot, double spring_dt) {
+    PairTally t;
+    const int nj = vertex_first_[j + 1] - vertex_first_[j];
+    if (nj > soa_width) return t;
+    const double* const bj = soa_[j].value;
+    PolygonPairHistory::Record& rec = history_[slot];
+    if (still_separated(bi, ni, bj, nj, rec.shadow, alert_)) {
+        // No point: the pair's springs die, as general_pair's would.
+        if constexpr (Friction) PolygonPairHistory::clear_springs(rec);
+        t.done = true;
+        return t;
+    }
+    const auto law = [&](const ContactEnd& lo, const ContactEnd& hi)
+        __attribute__((always_inline)) {
+        return certified_pair_points<Friction, Record>(a, lo, hi, i, j, slot, pair_damping_[slot],
+                                                       spring_dt, t);
+    };
+    t.done = certified_contact(bi, ni, bj, nj, rec.shadow, certificates_[slot], mode_, law);
+    return t;
+}
+
+template <bool Friction, bool Record>
+[[gnu::noinline]] PolygonShadowPair::PairTally
+PolygonShadowPair::general_pair(const PairArrays& a, const PolygonView& pi, int i, int j,
+                                std::size_t slot, double spring_dt, ShadowPoint* pts) {
+    ShadowState& st = history_[slot].shadow;
+    const PolygonView pj = view(j);
+    const int ref_body = st.ref_body, ref_edge = st.ref_edge;
+    const int count = collide(pi, pj, st, alert_, mode_, pts, hysteresis_,
+                              certify_ ? &certificates_[slot] : nullptr);
+    if (count == 0) {
+        if constexpr (Friction) PolygonPairHistory::clear_springs(history_[slot]);
+        return {};
+    }
+    // The point count is 1 or 2 about at random: one switch on it, then loops of a compile-time
+    // length, instead of a mispredicted exit in each loop over the points. More than 2 is a deep
+    // fallback: rare, out of line so that the common cases stay small enough for the compiler to
+    // inline what they call.
+    const double gn = pair_damping_[slot];
+    PairTally t;
+    switch (count) {
+    case 1:
+        t = pair_points<Friction, Record, 1>(a, pts, 1, i, j, slot, gn, spring_dt);
+        break;
+    case 2:
+        t = pair_points<Friction, Record, 2>(a, pts, 2, i, j, slot, gn, spring_dt);
+        break;
+    default:
+        t = deep_pair_points<Friction, Record>(a, pts, count, i, j, slot, gn, spring_dt);
+        break;
+    }
+    t.switched = ref_body >= 0 && (st.ref_body != ref_body || st.ref_edge != ref_edge);
+    return t;
+}
+
 template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(double spring_dt) {
     Grains& g = sim_.grains;
     const NeighborList& nl = sim_.neighbors;
     const int n = static_cast<int>(g.count());
-    // What the loop reads of the grains and of the style, in locals: collide() is an opaque
-    // call, after which the compiler would reload every member and every vector's base.
+    // What the loop reads of the grains and of the style, in locals: general_pair() is an
+    // opaque call, after which the compiler would reload every member and every vector's base.
     const PairArrays a{g.x.data(),      g.v.data(),    g.omega.data(), g.f.data(),
                        g.torque.data(), bound_.data(), cos_.data(),    sin_.data()};
-    const double alert = alert_, hysteresis = hysteresis_;
-    const NormalMode mode = mode_;
-    const double* const damping = pair_damping_.data();
-    ShadowCertificate* const certificates = certificates_.data();
+    const double alert = alert_;
     const bool certify = certify_;
     const SoaBlock* const soa = soa_.data();
-    const int* const vertex_first = vertex_first_.data();
     const int* const first = nl.first.data();
     const int* const partner = nl.partner.data();
-    ShadowPoint pts[4];
     double max_overlap = max_overlap_;
     long long deep_contacts = 0, reference_switches = 0;
+    ShadowPoint pts[4]; // general_pair's (once: its default values cost a memset)
 
-    // A padded partner's view differs from the last one in three fields only (view()).
-    PolygonView padded{nullptr, nullptr, nullptr, 0, Vec2{}, nullptr, 0.0, nullptr};
-    PolygonView generic;
     const int pair_count = first[n];
     for (int i = 0; i < n; ++i) {
         const PolygonView pi = view(i);
@@ -511,53 +628,30 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                 __builtin_prefetch(&a.torque[j2], 1);
             }
             const std::size_t slot = static_cast<std::size_t>(p);
-            ShadowState& st = history_[slot].shadow;
             const double reach = a.bound[i] + a.bound[j] + alert;
             if (norm2(a.x[j] - a.x[i]) >= reach * reach) {
                 // The motion clocks bound separations of pairs within reach only.
-                certificates[slot].drop();
+                certificates_[slot].drop();
                 // A pair that returns without writing springs loses last step's (in place).
                 if constexpr (Friction) PolygonPairHistory::clear_springs(history_[slot]);
                 continue;
             }
-            const int nj = vertex_first[j + 1] - vertex_first[j];
-            const PolygonView* pj = &padded;
-            if (nj <= soa_width) {
-                padded.n = nj;
-                padded.centre = a.x[j];
-                padded.soa = soa[j].value;
-            } else {
-                generic = view(j);
-                pj = &generic;
-            }
-            const int ref_body = st.ref_body, ref_edge = st.ref_edge;
-            const int count = collide(pi, *pj, st, alert, mode, pts, hysteresis,
-                                      certify ? certificates + slot : nullptr);
-            if (count == 0) {
-                if constexpr (Friction) PolygonPairHistory::clear_springs(history_[slot]);
-                continue;
-            }
-            if (ref_body >= 0 && (st.ref_body != ref_body || st.ref_edge != ref_edge))
-                ++reference_switches;
-            // The point count is 1 or 2 about at random: one switch on it, then loops of a
-            // compile-time length, instead of a mispredicted exit in each loop over the points.
-            // More than 2 is a deep fallback: rare, out of line so that the common cases stay
-            // small enough for the compiler to inline what they call.
-            const double gn = damping[slot];
+            // A pair certified through (nearly every contacting pair of a dense packing): its
+            // points and their law in registers, with no search. Else, or when its springs need
+            // matching, the general path, which finds state and record untouched.
             PairTally t;
-            switch (count) {
-            case 1:
-                t = pair_points<Friction, Record, 1>(a, pts, 1, i, j, slot, gn, spring_dt);
-                break;
-            case 2:
-                t = pair_points<Friction, Record, 2>(a, pts, 2, i, j, slot, gn, spring_dt);
-                break;
-            default:
-                t = deep_pair_points<Friction, Record>(a, pts, count, i, j, slot, gn, spring_dt);
-                break;
+            if (certify && pi.soa != nullptr) {
+                t = certified_pair<Friction, Record>(a, pi.soa, pi.n, i, j, slot, spring_dt);
+                if (t.done) {
+                    max_overlap = std::max(max_overlap, t.overlap);
+                    deep_contacts += t.deep;
+                    continue;
+                }
             }
+            t = general_pair<Friction, Record>(a, pi, i, j, slot, spring_dt, pts);
             max_overlap = std::max(max_overlap, t.overlap);
             deep_contacts += t.deep;
+            reference_switches += t.switched ? 1 : 0;
         }
     }
     max_overlap_ = max_overlap;

@@ -45,6 +45,7 @@
 #include "api/Style.h"
 #include "contact/ContactHistory.h"
 #include "contact/PairCoefficients.h"
+#include "geometry/CertifiedShadow.h"
 #include "geometry/ShadowOverlap.h"
 #include "neighbor/WallCandidates.h"
 #include "styles/pair/polygon_pair_history.h"
@@ -107,12 +108,29 @@ private:
     struct PairTally {
         double overlap = 0.0;
         int deep = 0;
+        bool switched = false; ///< the reference edge changed
+        bool done = false;     ///< certified_pair: the pair was certified through
     };
     template <bool Friction, bool Record> void compute_grains(double spring_dt);
+    /// Pair (i, j) in slot `slot` by the full narrow phase (collide) and pair_points: every pair
+    /// that is not certified through, or whose springs need matching.
+    template <bool Friction, bool Record>
+    PairTally certified_pair(const PairArrays& a, const double* bi, int ni, int i, int j,
+                             std::size_t slot, double spring_dt);
+    template <bool Friction, bool Record>
+    PairTally general_pair(const PairArrays& a, const PolygonView& pi, int i, int j,
+                           std::size_t slot, double spring_dt, ShadowPoint* pts);
     /// The law at the points of pair p (i, j) that collide() wrote (Points > 0: their count).
     template <bool Friction, bool Record, int Points>
     PairTally pair_points(const PairArrays& a, const ShadowPoint* pts, int count, int i, int j,
                           std::size_t p, double gn, double spring_dt);
+    /// The law at the ends of a pair certified through (certified_contact), when last step's
+    /// springs of the pair are its points' in order (match_in_order's common answer). False,
+    /// with nothing written, when they are not: the general path then runs for the pair.
+    template <bool Friction, bool Record>
+    bool certified_pair_points(const PairArrays& a, const ContactEnd& lo, const ContactEnd& hi,
+                               int i, int j, std::size_t p, double gn, double spring_dt,
+                               PairTally& tally);
     template <bool Friction, bool Record>
     PairTally deep_pair_points(PairArrays a, const ShadowPoint* pts, int count, int i, int j,
                                std::size_t p, double gn, double spring_dt);

@@ -1,0 +1,140 @@
+#pragma once
+// The narrow phase of a pair certified through: what collide() answers for two padded polygons
+// whose reference edge and incident edge are both certified (ShadowCertificate::reference and
+// ::incident), computed from the two blocks with no search and no memory in between, for a pair
+// kernel that keeps its points in registers (pair_style polygon/shadow's hot path).
+//
+// Why it exists: in a dense packing nearly every contacting pair is certified through (10,360 of
+// 10,364 on the benchmark's hexagons), and for such a pair collide() evaluates no separation;
+// what is left is the common segment's two ends. collide() hands them over in an array of
+// ShadowPoint (types, fallback flags, ends within alert) which the pair loop reads back, and the
+// loop is bound by that traffic (doc/validation/benchmark.md, eighth and ninth passes). The ends
+// here are the same expressions as collide()'s on the same doubles, so the points are the same
+// bit for bit (tests/geometry/test_certified_shadow.cpp compares them on random walks).
+//
+// Only the penetrating ends (h > 0) are returned, in collide()'s order. No answer (count 0) when
+// the pair is not certified through, when the common segment is empty or when no end penetrates:
+// the caller then runs collide(), which finds the same state and certificate untouched (nothing
+// here writes them) and handles the deep fallback and the ends within alert.
+#include "core/PackedVec2.h"
+#include "geometry/ShadowOverlap.h"
+
+#include <algorithm>
+#include <cstdint>
+
+namespace granula {
+
+/// An end of the common segment: a ShadowPoint (no fallback), its vectors packed.
+struct ContactEnd {
+    PackedVec2 x;     ///< middle of the overlap
+    PackedVec2 n;     ///< unit normal from i to j
+    double h;         ///< overlap: the end penetrates when h > 0
+    std::uint32_t id; ///< canonical feature pair
+};
+
+/// collide()'s first test for padded blocks bi, bj of ni, nj vertices: still separated by more
+/// than alert along last step's separating axis (collide() then returns no point and writes
+/// nothing).
+[[gnu::always_inline]] inline bool still_separated(const double* bi, int ni, const double* bj,
+                                                   int nj, const ShadowState& state, double alert) {
+    if (state.sep_body < 0) return false;
+    const bool on_i = state.sep_body == 0;
+    return state.sep_edge < (on_i ? ni : nj) &&
+           padded_separation(on_i ? bi : bj, state.sep_edge, on_i ? bj : bi) > alert;
+}
+
+/// collide(i, j, state, alert, mode, ...)'s points for padded blocks bi, bj of ni, nj <=
+/// soa_width vertices with motion clocks, when state and certificate show the pair certified
+/// through (see the file's comment): calls use(lo, hi) with the two ends of the common segment,
+/// low then high (collide()'s order; an end penetrates when its h > 0, and one at least does),
+/// and returns what it returns. False, without calling it, when there is no answer here (run
+/// collide()). A continuation rather than a returned struct: the ends stay in registers.
+template <class Use>
+[[gnu::always_inline]] inline bool
+certified_contact(const double* bi, int ni, const double* bj, int nj, const ShadowState& state,
+                  const ShadowCertificate& certificate, NormalMode mode, Use&& use) {
+    // collide()'s conditions, in its order: not separated along a cached axis, both candidates'
+    // certificate valid, last step's reference edge the certified larger one, and its incident
+    // edge certified against the turn.
+    if (state.sep_body >= 0 || state.ref_body < 0) return false;
+    const int ref_id = state.ref_body * soa_width + state.ref_edge;
+    const double clock = bi[soa_clock] + bj[soa_clock];
+    if (!(clock < certificate.expiry) || !(clock < certificate.reference_expiry) ||
+        certificate.reference != ref_id)
+        return false;
+    const double turn = bi[soa_clock + 1] + bj[soa_clock + 1];
+    if (certificate.incident_of != ref_id || !(turn < certificate.incident_expiry)) return false;
+
+    const bool ref_is_i = state.ref_body == 0;
+    const double* R = ref_is_i ? bi : bj; // owner of the reference edge
+    const double* I = ref_is_i ? bj : bi; // owner of the incident edge
+    const int nR = ref_is_i ? ni : nj, nI = ref_is_i ? nj : ni;
+    const int rk = state.ref_edge;
+    const int rk1 = rk + 1 == nR ? 0 : rk + 1;
+    const auto vertex = [](const double* b, int k) { return pack(b[k], b[soa_width + k]); };
+    const PackedVec2 n = pack(R[2 * soa_width + rk], R[3 * soa_width + rk]);
+    const PackedVec2 a = vertex(R, rk);
+    const double L = R[4 * soa_width + rk];
+    const PackedVec2 t = perp(n);
+
+    const int e = certificate.incident;
+    const int e1 = e + 1 == nI ? 0 : e + 1;
+    const PackedVec2 p = vertex(I, e), q = vertex(I, e1);
+    const PackedVec2 ne = pack(I[2 * soa_width + e], I[3 * soa_width + e]);
+    const double sp = dot(t, p - a), sq = dot(t, q - a);
+
+    const bool q_low = sq <= sp;
+    const int v_lo = q_low ? e1 : e, v_hi = q_low ? e : e1;
+    const double s_lo = q_low ? sq : sp, s_hi = q_low ? sp : sq;
+    const double eps_s = 1e-9 * L;
+    if (std::max(0.0, s_lo) > std::min(L, s_hi) + eps_s) return false; // empty: collide() decides
+
+    // One end, as collide()'s emit: an incident vertex on the reference edge, or a reference
+    // vertex against the incident edge (its normal's, or the common normal's, measure).
+    const auto end = [&](bool low) __attribute__((always_inline)) {
+        ContactEnd o;
+        const double s_inc = low ? s_lo : s_hi;
+        const bool inside = low ? s_inc >= -eps_s : s_inc <= L + eps_s;
+        std::uint32_t f_ref, f_inc;
+        PackedVec2 nf;
+        bool nf_of_ref;
+        if (inside) {
+            const int vk = low ? v_lo : v_hi;
+            const PackedVec2 v = vertex(I, vk);
+            o.h = dot(n, a - v);
+            o.x = v + (0.5 * o.h) * n;
+            nf = n;
+            nf_of_ref = true;
+            f_ref = edge_feature(rk);
+            f_inc = vertex_feature(vk);
+        } else {
+            const int vk = low ? rk : rk1;
+            const PackedVec2 v = vertex(R, vk);
+            if (mode == NormalMode::vertex_edge) {
+                o.h = dot(ne, p - v);
+                o.x = v + (0.5 * o.h) * ne;
+                nf = ne;
+                nf_of_ref = false;
+            } else {
+                const double s_end = low ? 0.0 : L;
+                const double ds = sq - sp;
+                const double w = std::abs(ds) > 1e-300 ? (s_end - sp) / ds : 0.5;
+                const PackedVec2 X = p + w * (q - p);
+                o.h = dot(n, a - X);
+                o.x = X + (0.5 * o.h) * n;
+                nf = n;
+                nf_of_ref = true;
+            }
+            f_ref = vertex_feature(vk);
+            f_inc = edge_feature(e);
+        }
+        o.n = nf_of_ref == ref_is_i ? nf : -nf;
+        o.id = ref_is_i ? feature_pair(f_ref, f_inc) : feature_pair(f_inc, f_ref);
+        return o;
+    };
+    const ContactEnd lo = end(true), hi = end(false);
+    if (!(lo.h > 0.0) && !(hi.h > 0.0)) return false;
+    return use(lo, hi);
+}
+
+} // namespace granula
