@@ -18,10 +18,15 @@ inline void apply_pair_force(Grains& g, int i, int j, Vec2 x, Vec2 F) {
 
 /// Friction of the pair: the law's mu, or the smaller of the grains' own (`set mu`) when any grain
 /// has one (`override_on`); a grain without its own (mu < 0) takes the law's.
-inline double pair_friction(const Grains& g, int i, int j, double mu, bool override_on) {
+/// grain_mu: the grains' own coefficients (Grains::mu's data).
+inline double pair_friction(const double* grain_mu, int i, int j, double mu, bool override_on) {
     if (!override_on) return mu;
-    const double mi = g.mu[i] >= 0 ? g.mu[i] : mu, mj = g.mu[j] >= 0 ? g.mu[j] : mu;
+    const double mi = grain_mu[i] >= 0 ? grain_mu[i] : mu;
+    const double mj = grain_mu[j] >= 0 ? grain_mu[j] : mu;
     return std::min(mi, mj);
+}
+inline double pair_friction(const Grains& g, int i, int j, double mu, bool override_on) {
+    return pair_friction(g.mu.data(), i, j, mu, override_on);
 }
 
 } // namespace granula

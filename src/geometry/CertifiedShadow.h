@@ -1,26 +1,31 @@
 #pragma once
 // The narrow phase of a pair certified through: what collide() answers for two padded polygons
-// whose reference edge and incident edge are both certified (ShadowCertificate::reference and
-// ::incident), computed from the two blocks with no search and no memory in between, for a pair
-// kernel that keeps its points in registers (pair_style polygon/shadow's hot path).
+// whose reference edge is certified (ShadowCertificate::reference: last step's reference edge
+// is still the one, and the pair is within alert), computed from the two blocks with no search
+// of the reference edge, for a pair kernel that keeps its points in registers (pair_style
+// polygon/shadow's hot path). The incident edge is certified too (ShadowCertificate::incident)
+// or searched over six normals and certified anew, as collide() does.
 //
-// Why it exists: in a dense packing nearly every contacting pair is certified through (10,360 of
-// 10,364 on the benchmark's hexagons), and for such a pair collide() evaluates no separation;
+// Why it exists: in a dense packing nearly every contacting pair is certified through (10,353 of
+// 10,357 on the benchmark's hexagons), and for such a pair collide() evaluates no separation;
 // what is left is the common segment's two ends. collide() hands them over in an array of
 // ShadowPoint (types, fallback flags, ends within alert) which the pair loop reads back, and the
-// loop is bound by that traffic (doc/validation/benchmark.md, eighth and ninth passes). The ends
-// here are the same expressions as collide()'s on the same doubles, so the points are the same
-// bit for bit (tests/geometry/test_certified_shadow.cpp compares them on random walks).
+// loop was bound by that traffic (doc/validation/benchmark.md, eighth and ninth passes). The
+// ends here are the same expressions as collide()'s on the same doubles, so the points are the
+// same bit for bit (tests/geometry/test_shadow_pruning.cpp compares them on random walks).
 //
-// Only the penetrating ends (h > 0) are returned, in collide()'s order. No answer (count 0) when
-// the pair is not certified through, when the common segment is empty or when no end penetrates:
-// the caller then runs collide(), which finds the same state and certificate untouched (nothing
-// here writes them) and handles the deep fallback and the ends within alert.
+// Only the penetrating ends (h > 0) count. No answer when the pair is not certified through,
+// when the common segment is empty or when no end penetrates: the caller then runs collide(),
+// which finds the state untouched and the certificate as it would have left it itself (only the
+// incident edge's part is written here, with collide()'s values), and handles the deep fallback
+// and the ends within alert.
 #include "core/PackedVec2.h"
+#include "geometry/PaddedSearch.h"
 #include "geometry/ShadowOverlap.h"
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 
 namespace granula {
 
@@ -52,18 +57,25 @@ struct ContactEnd {
 template <class Use>
 [[gnu::always_inline]] inline bool
 certified_contact(const double* bi, int ni, const double* bj, int nj, const ShadowState& state,
-                  const ShadowCertificate& certificate, NormalMode mode, Use&& use) {
+                  ShadowCertificate& certificate, double alert, NormalMode mode, Use&& use) {
     // collide()'s conditions, in its order: not separated along a cached axis, both candidates'
-    // certificate valid, last step's reference edge the certified larger one, and its incident
-    // edge certified against the turn.
+    // certificate valid, and last step's reference edge the certified larger one.
     if (state.sep_body >= 0 || state.ref_body < 0) return false;
     const int ref_id = state.ref_body * soa_width + state.ref_edge;
     const double clock = bi[soa_clock] + bj[soa_clock];
-    if (!(clock < certificate.expiry) || !(clock < certificate.reference_expiry) ||
-        certificate.reference != ref_id)
-        return false;
-    const double turn = bi[soa_clock + 1] + bj[soa_clock + 1];
-    if (certificate.incident_of != ref_id || !(turn < certificate.incident_expiry)) return false;
+    if (!(clock < certificate.expiry)) return false;
+    if (!(clock < certificate.reference_expiry) || certificate.reference != ref_id) {
+        // The reference edge's own certificate lapsed (it lasts while the clocks advance by
+        // less than the overlap, for a pair within alert 0): the two candidates decide, as in
+        // collide(). Last step's reference edge still the larger, neither beyond alert: the same
+        // answer, and the certificate renewed with collide()'s values; else collide() decides.
+        const CandidateSeparations cs = candidate_separations(bi, bj, certificate);
+        if (cs.v0 > alert || cs.v1 > alert || cs.larger() != ref_id ||
+            !(cs.larger_value() > -std::numeric_limits<double>::infinity()))
+            return false;
+        certificate.certify_reference(cs.larger(), cs.larger_value(), cs.other_value(), clock,
+                                      alert, coordinate_scale(bi, bj));
+    }
 
     const bool ref_is_i = state.ref_body == 0;
     const double* R = ref_is_i ? bi : bj; // owner of the reference edge
@@ -77,7 +89,10 @@ certified_contact(const double* bi, int ni, const double* bj, int nj, const Shad
     const double L = R[4 * soa_width + rk];
     const PackedVec2 t = perp(n);
 
-    const int e = certificate.incident;
+    // The incident edge: certified, or searched (and certified anew) as collide() would.
+    const double turn = bi[soa_clock + 1] + bj[soa_clock + 1];
+    const int e = padded_incident_edge(I, nI, x_of(n), y_of(n), ref_id, turn, &certificate);
+    if (e < 0) return false; // NaN normals: collide() decides
     const int e1 = e + 1 == nI ? 0 : e + 1;
     const PackedVec2 p = vertex(I, e), q = vertex(I, e1);
     const PackedVec2 ne = pack(I[2 * soa_width + e], I[3 * soa_width + e]);

@@ -1,5 +1,7 @@
 #include "geometry/ShadowOverlap.h"
 
+#include "geometry/PaddedSearch.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -119,34 +121,6 @@ inline void separations_soa(const double* a, const double* b, double s[soa_width
 #endif
 }
 
-/// The first index of the largest of six values (the loop `if (v[k] > best)`), by a reduction
-/// and one comparison against it: a dozen instructions instead of a chain of selects. -1 when
-/// there is none (all NaN, or all -infinity: the loop's answer is then index 0 and -infinity).
-inline int first_largest(const double v[soa_width]) {
-#if defined(__SSE2__)
-    static_assert(soa_width == 6);
-    const __m128d a = _mm_loadu_pd(v), b = _mm_loadu_pd(v + 2), c = _mm_loadu_pd(v + 4);
-    __m128d m = _mm_max_pd(_mm_max_pd(a, b), c);
-    m = _mm_max_pd(m, _mm_unpackhi_pd(m, m));
-    m = _mm_unpacklo_pd(m, m);
-    const int mask = _mm_movemask_pd(_mm_cmpeq_pd(a, m)) |
-                     (_mm_movemask_pd(_mm_cmpeq_pd(b, m)) << 2) |
-                     (_mm_movemask_pd(_mm_cmpeq_pd(c, m)) << 4);
-    return mask != 0 && v[__builtin_ctz(static_cast<unsigned>(mask))] > -infinity
-               ? __builtin_ctz(static_cast<unsigned>(mask))
-               : -1;
-#else
-    int best = -1;
-    double top = -infinity;
-    for (int k = 0; k < soa_width; ++k)
-        if (v[k] > top) {
-            top = v[k];
-            best = k;
-        }
-    return best;
-#endif
-}
-
 /// What best_axis returns, from all the separations: the first edge that separates by more than
 /// alert if any (the brute-force loop stops there), else the largest (the first of equals).
 inline Axis pick_axis(const double s[soa_width], double alert) {
@@ -161,33 +135,6 @@ inline Axis pick_axis(const double s[soa_width], double alert) {
         for (int m = 0; m < soa_width; ++m)
             if (s[m] > alert) return {s[m], m};
     return {s[k], k};
-}
-
-/// separation() of edge k of a against b (both padded), vectorised across b's vertices: the
-/// same products and sums, and their minimum (the least value whatever the order; only the sign
-/// of a zero minimum could differ, which no comparison sees).
-inline double separation_across(const double* a, int k, const double* b) {
-#if defined(__SSE2__)
-    static_assert(soa_width == 6);
-    const __m128d nx = _mm_set1_pd(a[2 * soa_width + k]), ny = _mm_set1_pd(a[3 * soa_width + k]);
-    const auto along = [&](int w) {
-        return _mm_add_pd(_mm_mul_pd(nx, _mm_loadu_pd(b + w)),
-                          _mm_mul_pd(ny, _mm_loadu_pd(b + soa_width + w)));
-    };
-    __m128d m = _mm_min_pd(_mm_min_pd(along(0), along(2)), along(4));
-    m = _mm_min_sd(m, _mm_unpackhi_pd(m, m));
-    return _mm_cvtsd_f64(m) - edge_offset(a, k);
-#else
-    const double nx = a[2 * soa_width + k], ny = a[3 * soa_width + k];
-    double m = nx * b[0] + ny * b[soa_width];
-    for (int w = 1; w < soa_width; ++w) m = std::min(m, nx * b[w] + ny * b[soa_width + w]);
-    return m - edge_offset(a, k);
-#endif
-}
-
-/// The magnitude of two padded polygons' coordinates (rounding margins of the certificates).
-inline double coordinate_scale(const double* a, const double* b) {
-    return std::abs(a[0]) + std::abs(a[soa_width]) + std::abs(b[0]) + std::abs(b[soa_width]);
 }
 
 /// Certifies the search just done (ShadowCertificate): the largest separation s1 (edge `top`
@@ -263,21 +210,17 @@ template <bool Padded>
         } else if (certified) {
             // Only the two candidates can hold the largest separation (ShadowCertificate):
             // their exact values decide as the full search would.
-            const int c0 = certificate->candidate[0], c1 = certificate->candidate[1];
-            const double v0 = c0 < soa_width ? separation_across(pi.soa, c0, pj.soa)
-                                             : separation_across(pj.soa, c0 - soa_width, pi.soa);
-            const double v1 = c1 < soa_width ? separation_across(pi.soa, c1, pj.soa)
-                                             : separation_across(pj.soa, c1 - soa_width, pi.soa);
+            const CandidateSeparations cs = candidate_separations(pi.soa, pj.soa, *certificate);
+            const int c0 = cs.c0, c1 = cs.c1;
+            const double v0 = cs.v0, v1 = cs.v1;
             certified = !(v0 > alert) && !(v1 > alert); // else the full search's first axis
-            // The larger (the lower index of the 12 on equals: i's edges first, as the full
-            // search); the other side gets none, which is below it, as every skipped edge is.
-            const bool second = v1 > v0 || (v1 == v0 && c1 < c0);
-            const int cb = second ? c1 : c0;
-            const double vb = second ? v1 : v0;
+            // The other side gets none, which is below the larger, as every skipped edge is.
+            const int cb = cs.larger();
+            const double vb = cs.larger_value();
             ai = cb < soa_width ? Axis{vb, cb} : Axis{};
             aj = cb < soa_width ? Axis{} : Axis{vb, cb - soa_width};
             if (certified)
-                certificate->certify_reference(cb, vb, second ? v0 : v1, clock, alert,
+                certificate->certify_reference(cb, vb, cs.other_value(), clock, alert,
                                                coordinate_scale(pi.soa, pj.soa));
             const int watch = watch_i >= 0 ? watch_i : watch_j >= 0 ? soa_width + watch_j : -1;
             if (watch >= 0)
@@ -364,25 +307,7 @@ template <bool Padded>
         // less than half the gap to the runner-up, last search's edge is still the largest.
         const double turn = pi.soa[soa_clock + 1] + pj.soa[soa_clock + 1];
         const int ref_id = rb * soa_width + rk;
-        if (certificate != nullptr && certificate->incident_of == ref_id &&
-            turn < certificate->incident_expiry) {
-            e = certificate->incident;
-        } else {
-            double d[soa_width];
-            for (int m = 0; m < soa_width; ++m)
-                d[m] = -(n.x * I.soa[2 * soa_width + m] + n.y * I.soa[3 * soa_width + m]);
-            e = first_largest(d); // a padding edge ties with edge 0, which comes first
-            if (certificate != nullptr && e >= 0) {
-                double runner_up = -infinity;
-                for (int m = 0; m < I.n; ++m)
-                    if (m != e) runner_up = std::max(runner_up, d[m]);
-                certificate->incident_of = static_cast<std::int8_t>(ref_id);
-                certificate->incident = static_cast<std::int8_t>(e);
-                // NaN turns (no clocks) never certify; rounding: d is O(1).
-                certificate->incident_expiry =
-                    turn + 0.5 * (d[e] - runner_up) - 1e-12 * (1.0 + std::abs(turn));
-            }
-        }
+        e = padded_incident_edge(I.soa, I.n, n.x, n.y, ref_id, turn, certificate);
     }
     if (e < 0) {
         e = 0;

@@ -121,22 +121,6 @@ inline void set_soa_edge(double* out, int k, Vec2 vertex, Vec2 normal, double le
 /// The padding of a block whose edges 0..n-1 are set (write_soa's, see there).
 void pad_soa(double* out, int n);
 
-/// normal[k].vertex[k] of a padded block: what set_soa_edge's dot(normal, vertex) was, the same
-/// products and sum on the same doubles.
-inline double edge_offset(const double* block, int k) {
-    return block[2 * soa_width + k] * block[k] + block[3 * soa_width + k] * block[soa_width + k];
-}
-
-/// The SAT separation of padded polygon b's vertices from edge k of padded polygon a (> 0: apart
-/// along that edge's normal): min over b's vertices of normal[k].w, less edge_offset (padding
-/// repeats vertex 0: the minimum is unchanged). The same arithmetic as for unpadded polygons.
-inline double padded_separation(const double* a, int k, const double* b) {
-    const double nx = a[2 * soa_width + k], ny = a[3 * soa_width + k];
-    double m = nx * b[0] + ny * b[soa_width];
-    for (int w = 1; w < soa_width; ++w) m = std::min(m, nx * b[w] + ny * b[soa_width + w]);
-    return m - edge_offset(a, k);
-}
-
 /// How the overlap and the force direction of an end of the common segment are measured.
 enum class NormalMode : std::uint8_t {
     vertex_edge, ///< Mode B' (default): along the normal of the edge the vertex touches

@@ -111,9 +111,18 @@ public:
         r.body_point[rank] = body_point;
     }
     void end_inline(Record& r, int count) {
-        r.springs = static_cast<std::uint8_t>(count);
-        size_ += static_cast<std::size_t>(count);
+        set_inline_count(r, count);
+        add_written(static_cast<std::size_t>(count));
     }
+    /// end_inline in two parts, for a loop that keeps its count of springs written in a register
+    /// (the record's count is a byte, whose store the compiler must assume changes any member):
+    /// the record's count now, the sum once at the end.
+    static void set_inline_count(Record& r, int count) {
+        r.springs = static_cast<std::uint8_t>(count);
+    }
+    void add_written(std::size_t count) { size_ += count; }
+    /// The records, in pair order (for a loop that keeps the base in a register).
+    Record* data() { return records_.data(); }
 
     /// Drops every spring, keeps the narrow phase's state (friction switched off).
     void drop_springs() {

@@ -120,7 +120,23 @@ void write_shadow_state(BinaryWriter& w, int tag_i, int tag_j, const ShadowState
 
 } // namespace
 
-PolygonShadowPair::PolygonShadowPair(Simulation& sim, const Args& args) : Pair(sim) {
+namespace {
+
+/// Whether this processor runs certified_pair_wide (and the build has it).
+bool processor_runs_wide_kernel() {
+#if GRANULA_WIDE_KERNEL
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f") &&
+           __builtin_cpu_supports("avx512vl");
+#else
+    return false;
+#endif
+}
+
+} // namespace
+
+PolygonShadowPair::PolygonShadowPair(Simulation& sim, const Args& args)
+    : Pair(sim), wide_available_(processor_runs_wide_kernel()), wide_(wide_available_) {
     if (!args.empty())
         throw InputError("Illegal pair_style polygon/shadow command: unexpected '" + args[0] + "'");
 }
@@ -462,10 +478,10 @@ PolygonShadowPair::pair_points(const PairArrays& a, const ShadowPoint* pts, int 
 
 template <bool Friction, bool Record>
 [[gnu::always_inline]] inline bool
-PolygonShadowPair::certified_pair_points(const PairArrays& a, const ContactEnd& lo,
-                                         const ContactEnd& hi, int i, int j, std::size_t p,
-                                         double gn, double spring_dt, PairTally& tally) {
-    PolygonPairHistory::Record& rec = history_[p];
+PolygonShadowPair::certified_pair_points(const PairArrays& a, const RowContext& c, RowGrain& gi,
+                                         const ContactEnd& lo, const ContactEnd& hi, int j,
+                                         std::size_t p, double spring_dt, RowTally& tally) {
+    PolygonPairHistory::Record& rec = c.records[p];
     const bool lo_in = lo.h > 0.0, hi_in = hi.h > 0.0;
     const int count = (lo_in ? 1 : 0) + (hi_in ? 1 : 0);
     double xi0 = 0.0, xi1 = 0.0;
@@ -481,35 +497,36 @@ PolygonShadowPair::certified_pair_points(const PairArrays& a, const ContactEnd& 
     }
     // pair_points' arithmetic, point by point in the same order, on values in registers
     // (PackedVec2: the same operations as Vec2's, so the same forces bit for bit).
-    const ContactLaw& law = coeff_.grain;
-    ContactLaw point_law = law;
-    if constexpr (Friction) point_law.mu = pair_friction(sim_.grains, i, j, law.mu, mu_override_);
-    const PackedVec2 ci = load(a.x[i]), cj = load(a.x[j]);
-    const double rmin = std::min(a.bound[i], a.bound[j]);
+    const int i = gi.index;
+    ContactLaw point_law = c.law;
+    if constexpr (Friction) point_law.mu = pair_friction(c.grain_mu, i, j, c.law.mu, c.mu_override);
+    const double gn = c.damping[p];
+    const PackedVec2 cj = load(a.x[j]), vj = load(a.v[j]);
+    const double rmin = std::min(gi.bound, a.bound[j]);
     const double deep_h = 0.05 * rmin;
-    const double cos_i = a.cos[i], sin_i = a.sin[i];
-    const PackedVec2 vi = load(a.v[i]), vj = load(a.v[j]);
-    const double wi = a.omega[i], wj = a.omega[j];
-    PackedVec2 fi = load(a.f[i]), fj = load(a.f[j]);
-    double ti = a.torque[i], tj = a.torque[j];
+    const double wj = a.omega[j];
+    PackedVec2 fj = load(a.f[j]);
+    double tj = a.torque[j];
     double hmax = 0.0;
+    int deep = 0;
     const ContactType type = count == 2 ? ContactType::edge_edge : ContactType::corner_edge;
     const auto point = [&](const ContactEnd& q, int rank, double xi)
         __attribute__((always_inline)) {
-        const PackedVec2 ri = q.x - ci, rj = q.x - cj;
-        const PackedVec2 vrel = (vj + cross(wj, rj)) - (vi + cross(wi, ri));
+        const PackedVec2 ri = q.x - gi.x, rj = q.x - cj;
+        const PackedVec2 vrel = (vj + cross(wj, rj)) - (gi.v + cross(gi.omega, ri));
         const ContactForce cf = contact_force_from_rates(point_law, q.h, -dot(vrel, q.n),
                                                          Friction ? dot(vrel, perp(q.n)) : 0.0, gn,
                                                          xi, spring_dt, Friction);
         if constexpr (Friction) // to_body: rotated by the grain's inverse rotation
-            PolygonPairHistory::set_inline(rec, rank, q.id, xi, unpack(rotate(ri, cos_i, -sin_i)));
+            PolygonPairHistory::set_inline(rec, rank, q.id, xi,
+                                           unpack(rotate(ri, gi.cos, -gi.sin)));
         const PackedVec2 F = cf.fn * q.n + cf.ft * perp(q.n);
-        fi = fi - F;
+        gi.f = gi.f - F;
         fj = fj + F;
-        ti -= cross(ri, F);
+        gi.torque -= cross(ri, F);
         tj += cross(rj, F);
         hmax = std::max(hmax, q.h);
-        tally.deep += q.h > deep_h ? 1 : 0;
+        deep += q.h > deep_h ? 1 : 0;
         if constexpr (Record)
             sim_.contacts.points.push_back(
                 ContactPoint{i, j, q.id, unpack(q.x), unpack(q.n), q.h, cf.fn, cf.ft, type,
@@ -517,12 +534,14 @@ PolygonShadowPair::certified_pair_points(const PairArrays& a, const ContactEnd& 
     };
     if (lo_in) point(lo, 0, xi0);
     if (hi_in) point(hi, count - 1, count == 2 ? xi1 : xi0);
-    if constexpr (Friction) history_.end_inline(rec, count);
-    store(a.f[i], fi);
+    if constexpr (Friction) {
+        PolygonPairHistory::set_inline_count(rec, count);
+        tally.springs += static_cast<std::size_t>(count);
+    }
     store(a.f[j], fj);
-    a.torque[i] = ti;
     a.torque[j] = tj;
-    tally.overlap = hmax / rmin;
+    tally.overlap = std::max(tally.overlap, hmax / rmin);
+    tally.deep += deep;
     return true;
 }
 
@@ -534,28 +553,99 @@ PolygonShadowPair::deep_pair_points(PairArrays a, const ShadowPoint* pts, int co
 }
 
 template <bool Friction, bool Record>
-[[gnu::noinline]] PolygonShadowPair::PairTally
-PolygonShadowPair::certified_pair(const PairArrays& a, const double* bi, int ni, int i, int j,
-                                  std::size_t slot, double spring_dt) {
-    PairTally t;
-    const int nj = vertex_first_[j + 1] - vertex_first_[j];
-    if (nj > soa_width) return t;
-    const double* const bj = soa_[j].value;
-    PolygonPairHistory::Record& rec = history_[slot];
-    if (still_separated(bi, ni, bj, nj, rec.shadow, alert_)) {
-        // No point: the pair's springs die, as general_pair's would.
-        if constexpr (Friction) PolygonPairHistory::clear_springs(rec);
-        t.done = true;
-        return t;
+[[gnu::always_inline]] inline PolygonShadowPair::RowTally
+PolygonShadowPair::row_kernel(const PairArrays& arrays, const RowContext& context,
+                              const PolygonView& pi, int i, double spring_dt, ShadowPoint* pts) {
+    const RowContext c = context; // in registers (see RowContext)
+    const PairArrays a = arrays;
+    const bool fast = c.certify && pi.soa != nullptr;
+    // Grain i's values once for its row; its force and torque summed in registers, in the
+    // order of the pairs, so the sums are those of one update per point.
+    RowGrain gi{load(a.x[i]), load(a.v[i]), load(a.f[i]), a.omega[i], a.torque[i],
+                a.cos[i],     a.sin[i],     a.bound[i],   i};
+    RowTally row;
+    const int last = c.first[i + 1];
+    for (int p = c.first[i]; p < last; ++p) {
+        const int j = c.partner[p];
+        // Partners are scattered in memory and the narrow phase stalls on the first read of j's
+        // block: ask for the block of the pair after next now (a hint only), across rows (a row
+        // has ~3 pairs: within the row, its first two would never be asked for).
+        if (p + 2 < c.pair_count) {
+            const int j2 = c.partner[p + 2];
+            for (int line = 0; line < static_cast<int>(sizeof(SoaBlock)) / 64; ++line)
+                __builtin_prefetch(reinterpret_cast<const char*>(&c.soa[j2]) + 64 * line);
+            __builtin_prefetch(&a.x[j2]);
+        }
+        const std::size_t slot = static_cast<std::size_t>(p);
+        const double reach = gi.bound + a.bound[j] + c.alert;
+        const PackedVec2 d = load(a.x[j]) - gi.x;
+        if (dot(d, d) >= reach * reach) {
+            // The motion clocks bound separations of pairs within reach only.
+            c.certificates[slot].drop();
+            // A pair that returns without writing springs loses last step's (in place).
+            if constexpr (Friction) PolygonPairHistory::clear_springs(c.records[slot]);
+            continue;
+        }
+        const int nj = c.vertex_first[j + 1] - c.vertex_first[j];
+        if (fast && nj <= soa_width) {
+            const double* const bj = c.soa[j].value;
+            PolygonPairHistory::Record& rec = c.records[slot];
+            if (still_separated(pi.soa, pi.n, bj, nj, rec.shadow, c.alert)) {
+                // No point: the pair's springs die, as general_pair's would.
+                if constexpr (Friction) PolygonPairHistory::clear_springs(rec);
+                continue;
+            }
+            // A pair certified through (nearly every contacting pair of a dense packing): its
+            // points and their law in registers, with no search.
+            const auto law = [&](const ContactEnd& lo, const ContactEnd& hi)
+                __attribute__((always_inline)) {
+                return certified_pair_points<Friction, Record>(a, c, gi, lo, hi, j, slot, spring_dt,
+                                                               row);
+            };
+            if (certified_contact(pi.soa, pi.n, bj, nj, rec.shadow, c.certificates[slot], c.alert,
+                                  c.mode, law)) {
+                ++row.register_path;
+                continue;
+            }
+        }
+        // Else, or when its springs need matching, the general path, which finds state and
+        // record untouched, and reads and writes i's force in memory.
+        store(a.f[i], gi.f);
+        a.torque[i] = gi.torque;
+        const PairTally t = general_pair<Friction, Record>(a, pi, i, j, slot, spring_dt, pts);
+        gi.f = load(a.f[i]);
+        gi.torque = a.torque[i];
+        row.overlap = std::max(row.overlap, t.overlap);
+        row.deep += t.deep;
+        row.switches += t.switched ? 1 : 0;
     }
-    const auto law = [&](const ContactEnd& lo, const ContactEnd& hi)
-        __attribute__((always_inline)) {
-        return certified_pair_points<Friction, Record>(a, lo, hi, i, j, slot, pair_damping_[slot],
-                                                       spring_dt, t);
-    };
-    t.done = certified_contact(bi, ni, bj, nj, rec.shadow, certificates_[slot], mode_, law);
-    return t;
+    store(a.f[i], gi.f);
+    a.torque[i] = gi.torque;
+    // A copy: `row` itself stays a local (in registers) instead of being the return slot,
+    // which is memory the compiler would update at every pair.
+    const RowTally out = row;
+    return out;
 }
+
+template <bool Friction, bool Record>
+[[gnu::noinline]] PolygonShadowPair::RowTally
+PolygonShadowPair::row(const PairArrays& a, const RowContext& context, const PolygonView& pi, int i,
+                       double spring_dt, ShadowPoint* pts) {
+    return row_kernel<Friction, Record>(a, context, pi, i, spring_dt, pts);
+}
+
+#if GRANULA_WIDE_KERNEL
+// The same kernel with AVX-512's 32 vector registers and three-operand instructions, for the
+// processors that have them: the kernel's values then stay in registers. The operations are the
+// same scalar and 2-wide IEEE operations (the build contracts no multiply-add: -ffp-contract=off),
+// so the forces are the same bit for bit (tests/pair/test_polygon_wide_kernel.cpp).
+template <bool Friction, bool Record>
+[[gnu::noinline, gnu::target("avx2,avx512f,avx512vl")]] PolygonShadowPair::RowTally
+PolygonShadowPair::row_wide(const PairArrays& a, const RowContext& context, const PolygonView& pi,
+                            int i, double spring_dt, ShadowPoint* pts) {
+    return row_kernel<Friction, Record>(a, context, pi, i, spring_dt, pts);
+}
+#endif
 
 template <bool Friction, bool Record>
 [[gnu::noinline]] PolygonShadowPair::PairTally
@@ -591,72 +681,53 @@ PolygonShadowPair::general_pair(const PairArrays& a, const PolygonView& pi, int 
     return t;
 }
 
-template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(double spring_dt) {
+template <bool Friction, bool Record, bool Wide>
+void PolygonShadowPair::compute_grains(double spring_dt) {
     Grains& g = sim_.grains;
-    const NeighborList& nl = sim_.neighbors;
     const int n = static_cast<int>(g.count());
-    // What the loop reads of the grains and of the style, in locals: general_pair() is an
-    // opaque call, after which the compiler would reload every member and every vector's base.
+    const int* const first = sim_.neighbors.first.data();
     const PairArrays a{g.x.data(),      g.v.data(),    g.omega.data(), g.f.data(),
                        g.torque.data(), bound_.data(), cos_.data(),    sin_.data()};
-    const double alert = alert_;
-    const bool certify = certify_;
-    const SoaBlock* const soa = soa_.data();
-    const int* const first = nl.first.data();
-    const int* const partner = nl.partner.data();
     double max_overlap = max_overlap_;
     long long deep_contacts = 0, reference_switches = 0;
     ShadowPoint pts[4]; // general_pair's (once: its default values cost a memset)
-
-    const int pair_count = first[n];
+    const NeighborList& nl = sim_.neighbors;
+    const RowContext context{history_.data(),
+                             certificates_.data(),
+                             pair_damping_.data(),
+                             soa_.data(),
+                             vertex_first_.data(),
+                             nl.first.data(),
+                             nl.partner.data(),
+                             static_cast<int>(nl.pair_count()),
+                             coeff_.grain,
+                             g.mu.data(),
+                             mu_override_,
+                             certify_,
+                             mode_,
+                             alert_};
+    std::size_t springs = 0, register_path = 0;
     for (int i = 0; i < n; ++i) {
+        if (first[i] == first[i + 1]) continue;
         const PolygonView pi = view(i);
-        const int last = first[i + 1];
-        for (int p = first[i]; p < last; ++p) {
-            const int j = partner[p];
-            // Partners are scattered in memory and the narrow phase stalls on the first read of
-            // j's block: ask for the block of the pair after next now (a hint only), across
-            // rows (a row has ~3 pairs: within the row, its first two would never be asked for).
-            if (p + 2 < pair_count) {
-                const int j2 = partner[p + 2];
-                for (int line = 0; line < static_cast<int>(sizeof(SoaBlock)) / 64; ++line)
-                    __builtin_prefetch(reinterpret_cast<const char*>(&soa[j2]) + 64 * line);
-                __builtin_prefetch(&a.x[j2]);
-                __builtin_prefetch(&a.v[j2]);
-                __builtin_prefetch(&a.f[j2], 1);
-                __builtin_prefetch(&a.omega[j2]);
-                __builtin_prefetch(&a.torque[j2], 1);
-            }
-            const std::size_t slot = static_cast<std::size_t>(p);
-            const double reach = a.bound[i] + a.bound[j] + alert;
-            if (norm2(a.x[j] - a.x[i]) >= reach * reach) {
-                // The motion clocks bound separations of pairs within reach only.
-                certificates_[slot].drop();
-                // A pair that returns without writing springs loses last step's (in place).
-                if constexpr (Friction) PolygonPairHistory::clear_springs(history_[slot]);
-                continue;
-            }
-            // A pair certified through (nearly every contacting pair of a dense packing): its
-            // points and their law in registers, with no search. Else, or when its springs need
-            // matching, the general path, which finds state and record untouched.
-            PairTally t;
-            if (certify && pi.soa != nullptr) {
-                t = certified_pair<Friction, Record>(a, pi.soa, pi.n, i, j, slot, spring_dt);
-                if (t.done) {
-                    max_overlap = std::max(max_overlap, t.overlap);
-                    deep_contacts += t.deep;
-                    continue;
-                }
-            }
-            t = general_pair<Friction, Record>(a, pi, i, j, slot, spring_dt, pts);
-            max_overlap = std::max(max_overlap, t.overlap);
-            deep_contacts += t.deep;
-            reference_switches += t.switched ? 1 : 0;
-        }
+        RowTally t;
+#if GRANULA_WIDE_KERNEL
+        if constexpr (Wide)
+            t = row_wide<Friction, Record>(a, context, pi, i, spring_dt, pts);
+        else
+#endif
+            t = row<Friction, Record>(a, context, pi, i, spring_dt, pts);
+        springs += t.springs;
+        register_path += t.register_path;
+        max_overlap = std::max(max_overlap, t.overlap);
+        deep_contacts += t.deep;
+        reference_switches += t.switches;
     }
     max_overlap_ = max_overlap;
     deep_contacts_ += deep_contacts;
     reference_switches_ += reference_switches;
+    history_.add_written(springs);
+    register_path_pairs_ = register_path;
 }
 
 template <bool Friction, bool Record> void PolygonShadowPair::compute_walls(double spring_dt) {
@@ -768,8 +839,12 @@ void PolygonShadowPair::compute() {
     max_overlap_ = 0.0;
     const long long deep_before = deep_contacts_;
     // One dispatch per step to the kernels the scene needs.
+    const bool wide = wide_kernel();
     auto run = [&]<bool F, bool R>(bool walls) {
-        walls ? compute_walls<F, R>(spring_dt) : compute_grains<F, R>(spring_dt);
+        if (walls)
+            compute_walls<F, R>(spring_dt);
+        else
+            wide ? compute_grains<F, R, true>(spring_dt) : compute_grains<F, R, false>(spring_dt);
     };
     auto kernel = [&](bool friction, bool walls) {
         if (friction)

@@ -45,12 +45,20 @@
 #include "api/Style.h"
 #include "contact/ContactHistory.h"
 #include "contact/PairCoefficients.h"
+#include "core/PackedVec2.h"
 #include "geometry/CertifiedShadow.h"
 #include "geometry/ShadowOverlap.h"
 #include "neighbor/WallCandidates.h"
 #include "styles/pair/polygon_pair_history.h"
 
 #include <vector>
+
+// The AVX-512 build of the pair kernel: GCC or Clang on x86-64 (target attributes, cpu checks).
+#if defined(__x86_64__) && defined(__GNUC__)
+#define GRANULA_WIDE_KERNEL 1
+#else
+#define GRANULA_WIDE_KERNEL 0
+#endif
 
 namespace granula {
 
@@ -91,6 +99,15 @@ public:
     /// bit either way; this exists to check that they are.
     void use_certificates(bool on) { certify_ = on; }
     long long deep_contacts() const { return deep_contacts_; } ///< fallback or h > 0.05 R
+    /// Contacting pairs the last compute took through the register path (certified through:
+    /// certified_contact and certified_pair_points, no search); the others ran collide().
+    std::size_t register_path_pairs() const { return register_path_pairs_; }
+    /// The pair loop's hot kernel in its AVX-512 build (certified_pair_wide), on by default on
+    /// the processors that have AVX-512; off: the baseline x86-64 build. Same forces bit for bit
+    /// either way; this exists to check that they are, and to measure both.
+    void use_wide_kernel(bool on) { wide_ = on; }
+    bool wide_kernel() const { return wide_ && wide_available_; }
+    bool wide_kernel_available() const { return wide_available_; }
 
 private:
     /// What the pair loop reads and writes per grain, as raw pointers (see compute_grains).
@@ -109,14 +126,82 @@ private:
         double overlap = 0.0;
         int deep = 0;
         bool switched = false; ///< the reference edge changed
-        bool done = false;     ///< certified_pair: the pair was certified through
     };
-    template <bool Friction, bool Record> void compute_grains(double spring_dt);
+    /// Grain i as the pairs of its row read it, once per row: its force and torque are summed
+    /// here (in registers) and written back at the row's end.
+    struct RowGrain {
+        PackedVec2 x, v, f;
+        double omega, torque, cos, sin, bound;
+        int index;
+    };
+    /// Per grain, the padded structure of arrays of the narrow phase (PolygonView::soa), written
+    /// for grains of at most soa_width vertices; 64-byte aligned so a block spans 4 cache lines.
+    struct alignas(64) SoaBlock {
+        double value[soa_stride];
+    };
+    /// What a row adds to the step's diagnostics, and the springs it wrote in place.
+    struct RowTally {
+        double overlap = 0.0;
+        long long deep = 0, switches = 0;
+        std::size_t springs = 0;
+        std::size_t register_path = 0; ///< pairs certified through (certified_contact)
+    };
+    /// What the row kernel reads of the style and the scene, copied into the kernel's locals:
+    /// a store of a spring count (a byte) may alias any member, after which the compiler would
+    /// reload each one from the object.
+    struct RowContext {
+        PolygonPairHistory::Record* records;
+        ShadowCertificate* certificates;
+        const double* damping;
+        const SoaBlock* soa;
+        const int* vertex_first;
+        const int* first;
+        const int* partner;
+        int pair_count;
+        ContactLaw law;
+        const double* grain_mu;
+        bool mu_override;
+        bool certify;
+        NormalMode mode;
+        double alert;
+    };
+    template <bool Friction, bool Record, bool Wide> void compute_grains(double spring_dt);
     /// Pair (i, j) in slot `slot` by the full narrow phase (collide) and pair_points: every pair
     /// that is not certified through, or whose springs need matching.
+    /// The pairs of grain i's row (pi: its view): the reach test, the still-separated test and
+    /// the path of a pair certified through (certified_contact, certified_pair_points) in
+    /// registers, general_pair for the others. Compiled twice: for the baseline (row) and, where
+    /// the processor has them, with AVX-512's registers (row_wide).
+    template <bool Friction, bool Record>
+    RowTally row_kernel(const PairArrays& arrays, const RowContext& context, const PolygonView& pi,
+                        int i, double spring_dt, ShadowPoint* pts);
+    template <bool Friction, bool Record>
+    RowTally row(const PairArrays& a, const RowContext& context, const PolygonView& pi, int i,
+                 double spring_dt, ShadowPoint* pts);
+#if GRANULA_WIDE_KERNEL
+    template <bool Friction, bool Record>
+    [[gnu::target("avx2,avx512f,avx512vl")]] RowTally
+    row_wide(const PairArrays& a, const RowContext& context, const PolygonView& pi, int i,
+             double spring_dt, ShadowPoint* pts);
+#endif
+    /// Pair (i, j) in slot `slot` by the full narrow phase (collide) and pair_points: every pair
+    /// that is not certified through, or whose springs need matching.
+    /// Pair (i, j) of grain i's padded block bi: the still-separated test and the path of a
+    /// pair certified through (certified_contact, certified_pair_points); done false when the
+    /// pair needs general_pair. Compiled twice: for the baseline and, where the processor has
+    /// them, with AVX-512's registers (certified_pair_wide).
+    template <bool Friction, bool Record>
+    PairTally certified_pair_kernel(const PairArrays& a, const double* bi, int ni, int i, int j,
+                                    std::size_t slot, double spring_dt);
     template <bool Friction, bool Record>
     PairTally certified_pair(const PairArrays& a, const double* bi, int ni, int i, int j,
                              std::size_t slot, double spring_dt);
+#if GRANULA_WIDE_KERNEL
+    template <bool Friction, bool Record>
+    [[gnu::target("avx2,avx512f,avx512vl")]] PairTally
+    certified_pair_wide(const PairArrays& a, const double* bi, int ni, int i, int j,
+                        std::size_t slot, double spring_dt);
+#endif
     template <bool Friction, bool Record>
     PairTally general_pair(const PairArrays& a, const PolygonView& pi, int i, int j,
                            std::size_t slot, double spring_dt, ShadowPoint* pts);
@@ -128,9 +213,9 @@ private:
     /// springs of the pair are its points' in order (match_in_order's common answer). False,
     /// with nothing written, when they are not: the general path then runs for the pair.
     template <bool Friction, bool Record>
-    bool certified_pair_points(const PairArrays& a, const ContactEnd& lo, const ContactEnd& hi,
-                               int i, int j, std::size_t p, double gn, double spring_dt,
-                               PairTally& tally);
+    bool certified_pair_points(const PairArrays& a, const RowContext& c, RowGrain& gi,
+                               const ContactEnd& lo, const ContactEnd& hi, int j, std::size_t p,
+                               double spring_dt, RowTally& tally);
     template <bool Friction, bool Record>
     PairTally deep_pair_points(PairArrays a, const ShadowPoint* pts, int count, int i, int j,
                                std::size_t p, double gn, double spring_dt);
@@ -145,6 +230,8 @@ private:
     void restore_saved_state();
     void update_pair_damping();
 
+    bool wide_available_ = false; ///< this processor and build run certified_pair_wide
+    bool wide_ = false;
     PairCoefficients coeff_;
     NormalMode mode_ = NormalMode::vertex_edge;
     double alert_ = 0.0;
@@ -164,6 +251,7 @@ private:
     bool mu_override_ = false;
     double max_overlap_ = 0.0;
     long long springs_created_ = 0, reference_switches_ = 0, deep_contacts_ = 0;
+    std::size_t register_path_pairs_ = 0;
     bool deep_warned_ = false;
 
     // World-frame polygons, refreshed once per step (CSR by grain).
@@ -176,11 +264,6 @@ private:
     std::vector<double> bound_;     ///< bounding radius of each grain now
     std::vector<ShapeBlock> shape_block_; ///< per shape of soa_width vertices, its body frame
     std::vector<double> shortest_edge_;   ///< per shape, at unit size
-    /// Per grain, the padded structure of arrays of the narrow phase (PolygonView::soa), written
-    /// for grains of at most soa_width vertices; 64-byte aligned so a block spans 4 cache lines.
-    struct alignas(64) SoaBlock {
-        double value[soa_stride];
-    };
     std::vector<SoaBlock> soa_;
     // Motion clock per grain (set_soa_clock) and the state it was last advanced from.
     std::vector<double> clock_, turn_;

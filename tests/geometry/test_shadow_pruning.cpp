@@ -6,6 +6,7 @@
 // separating axis and reference edge, step after step. Checked on random walks of pairs of the
 // study's hexagons, regular hexagons, squares and elongated rectangles through approach, contact,
 // deep overlap and separation, in both normal variants, with and without alert distance.
+#include "geometry/CertifiedShadow.h"
 #include "geometry/ShadowOverlap.h"
 
 #include <gtest/gtest.h>
@@ -247,7 +248,31 @@ namespace {
 
 struct ClockedWalk {
     long long compared = 0, in_contact = 0, certified = 0, mismatches = 0;
+    // The pair kernel's shortcuts (CertifiedShadow.h) taken on the same states: how often each
+    // answered, and how often its answer was not collide()'s.
+    long long through = 0, separated = 0, shortcut_mismatches = 0;
 };
+
+/// The penetrating points of collide()'s answer against certified_contact's ends: the same, in
+/// order, bit for bit (no fallback among them).
+bool same_ends(int m, const ShadowPoint* q, const ContactEnd& lo, const ContactEnd& hi) {
+    const ContactEnd* ends[2];
+    int count = 0;
+    if (lo.h > 0.0) ends[count++] = &lo;
+    if (hi.h > 0.0) ends[count++] = &hi;
+    int k = 0;
+    for (int r = 0; r < m; ++r) {
+        if (!(q[r].h > 0.0)) continue;
+        if (k == count || q[r].fallback) return false;
+        const ContactEnd& e = *ends[k++];
+        const Vec2 x = unpack(e.x), n = unpack(e.n);
+        if (std::memcmp(&x, &q[r].x, sizeof(Vec2)) != 0 ||
+            std::memcmp(&n, &q[r].n, sizeof(Vec2)) != 0 ||
+            std::memcmp(&e.h, &q[r].h, sizeof(double)) != 0 || e.id != q[r].id)
+            return false;
+    }
+    return k == count;
+}
 
 ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
     std::mt19937_64 rng(seed);
@@ -300,9 +325,32 @@ ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
                 certificate.drop();
             out.certified += clock_a + clock_b < certificate.expiry ? 1 : 0;
             ShadowPoint p[4], q[4];
+            const int na = static_cast<int>(a.v.size()), nb = static_cast<int>(b.v.size());
+            const bool separated =
+                still_separated(a.soa.data(), na, b.soa.data(), nb, clocked_state, alert);
+            ContactEnd lo{}, hi{};
+            const bool through =
+                certified_contact(a.soa.data(), na, b.soa.data(), nb, clocked_state, certificate,
+                                  alert, mode, [&](const ContactEnd& l, const ContactEnd& h) {
+                                      lo = l;
+                                      hi = h;
+                                      return true;
+                                  });
+            const ShadowState before = clocked_state;
             const int n = collide(a.brute(), b.brute(), brute_state, alert, mode, p);
             const int m =
                 collide(a.padded(), b.padded(), clocked_state, alert, mode, q, -1.0, &certificate);
+            out.separated += separated ? 1 : 0;
+            out.through += through ? 1 : 0;
+            if ((separated && (through || m != 0)) ||
+                (through &&
+                 (!same_ends(m, q, lo, hi) || clocked_state.ref_body != before.ref_body ||
+                  clocked_state.ref_edge != before.ref_edge))) {
+                if (honest_clock)
+                    ADD_FAILURE() << "walk " << walk << " step " << step
+                                  << ": the pair kernel's shortcut is not collide()'s answer";
+                ++out.shortcut_mismatches;
+            }
             if (!same_answer(n, p, brute_state, m, q, clocked_state)) {
                 if (honest_clock)
                     ADD_FAILURE() << "walk " << walk << " step " << step << ": " << n << " vs " << m
@@ -328,6 +376,14 @@ TEST(ShadowPruning, CertifiedSearchReturnsTheFullSearchAnswerBitForBit) {
     EXPECT_GT(w.in_contact, w.compared / 5);
     // The certificate must be what most contact steps of the slow walks run on.
     EXPECT_GT(w.certified, w.in_contact / 3);
+    // The pair kernel's shortcuts (certified_contact, still_separated) answer as collide() does
+    // whenever they answer, and they answer often: on a good part of the contact steps, and on
+    // most separated ones along a cached axis.
+    EXPECT_EQ(w.shortcut_mismatches, 0);
+    EXPECT_GT(w.through, w.in_contact / 5);
+    EXPECT_GT(w.separated, (w.compared - w.in_contact) / 3);
+    RecordProperty("certified_through", static_cast<int>(w.through));
+    RecordProperty("still_separated", static_cast<int>(w.separated));
 }
 
 TEST(ShadowPruning, AClockThatDoesNotAdvanceIsCaught) {

@@ -2,7 +2,10 @@
 // clocks advanced per grain each step): a pile of study hexagons falling into a box, through
 // impacts, sliding, neighbour rebuilds, pairs leaving and entering reach, and wall contacts,
 // must follow exactly the same trajectory with and without certificates, while most contacting
-// pairs do run on one.
+// pairs do run on one. Without certificates every pair takes the general path (collide() and
+// pair_points); with them most take the pair kernel's register path (certified_contact), so the
+// same comparison checks that path's forces too. And the kernel's AVX-512 build must follow the
+// baseline build's trajectory bit for bit (where the processor has AVX-512).
 #include "styles/pair/polygon_shadow.h"
 #include "support/Scene.h"
 
@@ -19,7 +22,7 @@ using namespace granula;
 namespace {
 
 struct Pile : test::Scene {
-    explicit Pile(bool certify) {
+    explicit Pile(bool certify, bool wide = false) {
         pair_style("polygon/shadow");
         pair("kn 1e5 mu 0.5 damping 0.3");
         box(-6, 6, 0, 40);
@@ -35,9 +38,19 @@ struct Pile : test::Scene {
         gravity(1.0, 0.0, -1.0);
         dt(2e-4);
         poly().use_certificates(certify);
+        poly().use_wide_kernel(wide);
     }
     PolygonShadowPair& poly() { return dynamic_cast<PolygonShadowPair&>(*sim.pair); }
 };
+
+void expect_same_trajectory(const Grains& a, const Grains& b) {
+    ASSERT_EQ(a.count(), b.count());
+    for (std::size_t i = 0; i < a.count(); ++i) {
+        EXPECT_EQ(std::memcmp(&a.x[i], &b.x[i], sizeof(Vec2)), 0) << "grain " << i;
+        EXPECT_EQ(std::memcmp(&a.theta[i], &b.theta[i], sizeof(double)), 0) << "grain " << i;
+        EXPECT_EQ(std::memcmp(&a.omega[i], &b.omega[i], sizeof(double)), 0) << "grain " << i;
+    }
+}
 
 } // namespace
 
@@ -58,13 +71,7 @@ TEST(PolygonShadowCertificate, TrajectoryIsTheFullSearchOneBitForBit) {
         EXPECT_LE(with.poly().reference_certified_pairs(), with.poly().certified_pairs());
         most_reference = std::max(most_reference, with.poly().reference_certified_pairs());
     }
-    const Grains &a = with.sim.grains, &b = without.sim.grains;
-    ASSERT_EQ(a.count(), b.count());
-    for (std::size_t i = 0; i < a.count(); ++i) {
-        EXPECT_EQ(std::memcmp(&a.x[i], &b.x[i], sizeof(Vec2)), 0) << "grain " << i;
-        EXPECT_EQ(std::memcmp(&a.theta[i], &b.theta[i], sizeof(double)), 0) << "grain " << i;
-        EXPECT_EQ(std::memcmp(&a.omega[i], &b.omega[i], sizeof(double)), 0) << "grain " << i;
-    }
+    expect_same_trajectory(with.sim.grains, without.sim.grains);
     EXPECT_GT(with.sim.neighbors.builds, 5); // the pile did move and rebuild
     // The settled pile: the contacting pairs run on certificates (springs count points; a pair
     // has one or two).
@@ -73,7 +80,32 @@ TEST(PolygonShadowCertificate, TrajectoryIsTheFullSearchOneBitForBit) {
     // and most of them evaluate no edge at all (ShadowCertificate::reference): the trajectory
     // above is the full search's with them.
     EXPECT_GT(most_reference, most_certified / 2);
+    // and most of those take the register path (certified_contact): the trajectory above is the
+    // general path's with them.
+    EXPECT_GT(with.poly().register_path_pairs(), with.poly().reference_certified_pairs() / 2);
+    EXPECT_EQ(without.poly().register_path_pairs(), 0u);
     RecordProperty("certified_pairs", static_cast<int>(most_certified));
     RecordProperty("points_then", static_cast<int>(contacts_then));
     RecordProperty("reference_certified_pairs", static_cast<int>(most_reference));
+}
+
+TEST(PolygonShadowCertificate, WideKernelFollowsTheBaselineBitForBit) {
+    Pile wide(true, true), baseline(true, false);
+    if (!wide.poly().wide_kernel_available()) GTEST_SKIP() << "this processor has no AVX-512";
+    ASSERT_TRUE(wide.poly().wide_kernel());
+    ASSERT_FALSE(baseline.poly().wide_kernel());
+    wide.setup();
+    baseline.setup();
+    std::size_t most_register = 0;
+    for (int block = 0; block < 40; ++block) {
+        wide.step(500);
+        baseline.step(500);
+        // The same pairs take the register path in both builds.
+        EXPECT_EQ(wide.poly().register_path_pairs(), baseline.poly().register_path_pairs());
+        most_register = std::max(most_register, wide.poly().register_path_pairs());
+    }
+    expect_same_trajectory(wide.sim.grains, baseline.sim.grains);
+    // The wide kernel's register path did run: on most of the settled pile's certified pairs.
+    EXPECT_GT(wide.poly().register_path_pairs(), wide.poly().reference_certified_pairs() / 2);
+    EXPECT_GT(most_register, 0u);
 }
