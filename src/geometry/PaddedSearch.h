@@ -1,7 +1,9 @@
 #pragma once
 // The computations on padded blocks (PolygonView::soa) that collide() and the pair kernel's
 // shortcuts (CertifiedShadow.h) share, so that both compute the same values from the same
-// doubles by the same operations, bit for bit.
+// doubles by the same operations, bit for bit. Inlined by force: the pair kernel's AVX-512 build
+// (pair polygon/shadow) would otherwise call them, with every vector register spilled around
+// each call.
 #include "geometry/ShadowOverlap.h"
 
 #include <algorithm>
@@ -17,14 +19,14 @@ namespace granula {
 
 /// normal[k].vertex[k] of a padded block: what set_soa_edge's dot(normal, vertex) was, the same
 /// products and sum on the same doubles.
-inline double edge_offset(const double* block, int k) {
+[[gnu::always_inline]] inline double edge_offset(const double* block, int k) {
     return block[2 * soa_width + k] * block[k] + block[3 * soa_width + k] * block[soa_width + k];
 }
 
 /// The SAT separation of padded polygon b's vertices from edge k of padded polygon a (> 0: apart
 /// along that edge's normal): min over b's vertices of normal[k].w, less edge_offset (padding
 /// repeats vertex 0: the minimum is unchanged). The same arithmetic as for unpadded polygons.
-inline double padded_separation(const double* a, int k, const double* b) {
+[[gnu::always_inline]] inline double padded_separation(const double* a, int k, const double* b) {
     const double nx = a[2 * soa_width + k], ny = a[3 * soa_width + k];
     double m = nx * b[0] + ny * b[soa_width];
     for (int w = 1; w < soa_width; ++w) m = std::min(m, nx * b[w] + ny * b[soa_width + w]);
@@ -34,7 +36,7 @@ inline double padded_separation(const double* a, int k, const double* b) {
 /// The first index of the largest of six values (the loop `if (v[k] > best)`), by a reduction
 /// and one comparison against it: a dozen instructions instead of a chain of selects. -1 when
 /// there is none (all NaN, or all -infinity: the loop's answer is then index 0 and -infinity).
-inline int first_largest(const double v[soa_width]) {
+[[gnu::always_inline]] inline int first_largest(const double v[soa_width]) {
 #if defined(__SSE2__)
     static_assert(soa_width == 6);
     const __m128d a = _mm_loadu_pd(v), b = _mm_loadu_pd(v + 2), c = _mm_loadu_pd(v + 4);
@@ -63,7 +65,7 @@ inline int first_largest(const double v[soa_width]) {
 /// separation() of edge k of a against b (both padded), vectorised across b's vertices: the
 /// same products and sums, and their minimum (the least value whatever the order; only the sign
 /// of a zero minimum could differ, which no comparison sees).
-inline double separation_across(const double* a, int k, const double* b) {
+[[gnu::always_inline]] inline double separation_across(const double* a, int k, const double* b) {
 #if defined(__SSE2__)
     static_assert(soa_width == 6);
     const __m128d nx = _mm_set1_pd(a[2 * soa_width + k]), ny = _mm_set1_pd(a[3 * soa_width + k]);
@@ -83,7 +85,7 @@ inline double separation_across(const double* a, int k, const double* b) {
 }
 
 /// The magnitude of two padded polygons' coordinates (rounding margins of the certificates).
-inline double coordinate_scale(const double* a, const double* b) {
+[[gnu::always_inline]] inline double coordinate_scale(const double* a, const double* b) {
     return std::abs(a[0]) + std::abs(a[soa_width]) + std::abs(b[0]) + std::abs(b[soa_width]);
 }
 
@@ -98,8 +100,8 @@ struct CandidateSeparations {
     double larger_value() const { return second() ? v1 : v0; }
     double other_value() const { return second() ? v0 : v1; }
 };
-inline CandidateSeparations candidate_separations(const double* a, const double* b,
-                                                  const ShadowCertificate& certificate) {
+[[gnu::always_inline]] inline CandidateSeparations
+candidate_separations(const double* a, const double* b, const ShadowCertificate& certificate) {
     const auto value = [&](int c) {
         return c < soa_width ? separation_across(a, c, b) : separation_across(b, c - soa_width, a);
     };
@@ -113,8 +115,9 @@ inline CandidateSeparations candidate_separations(const double* a, const double*
 /// the answer is certified against the two polygons' turn (ShadowCertificate::incident): last
 /// search's edge while the turn is below incident_expiry (for reference edge ref_id, 0-11),
 /// else the search, which renews it.
-inline int padded_incident_edge(const double* I, int nI, double nx, double ny, int ref_id,
-                                double turn, ShadowCertificate* certificate) {
+[[gnu::always_inline]] inline int padded_incident_edge(const double* I, int nI, double nx,
+                                                       double ny, int ref_id, double turn,
+                                                       ShadowCertificate* certificate) {
     // Each -n.N_m moves by at most the turn of both polygons: while they have turned by less
     // than half the gap to the runner-up, last search's edge is still the largest.
     if (certificate != nullptr && certificate->incident_of == ref_id &&

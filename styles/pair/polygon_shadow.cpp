@@ -226,6 +226,7 @@ void PolygonShadowPair::size_buffers() {
         if (s.count == soa_width) shape_block_[t] = body_block(shapes, s);
     }
     soa_.resize(n);
+    pair_grain_.resize(n);
     // Motion clocks restart (positions may have been set between runs): no certificate of a
     // narrow phase done before survives.
     clock_.assign(n, 0.0);
@@ -346,6 +347,7 @@ void PolygonShadowPair::refresh_polygons() {
     for (std::size_t i = 0; i < n; ++i) {
         const ShapeInfo& s = shapes[g.shape[i]];
         const double c = cos_[i], sn = sin_[i], scale = g.size[i];
+        pair_grain_[i] = PairGrain{g.x[i], g.v[i], g.omega[i], bound_[i], c, sn};
         if (s.count <= soa_width) {
             // Straight into the padded block, which is all the narrow phase and the walls read
             // of such a grain (the arrays below stay unwritten for it).
@@ -501,10 +503,11 @@ PolygonShadowPair::certified_pair_points(const PairArrays& a, const RowContext& 
     ContactLaw point_law = c.law;
     if constexpr (Friction) point_law.mu = pair_friction(c.grain_mu, i, j, c.law.mu, c.mu_override);
     const double gn = c.damping[p];
-    const PackedVec2 cj = load(a.x[j]), vj = load(a.v[j]);
-    const double rmin = std::min(gi.bound, a.bound[j]);
+    const PairGrain& gj = c.grains[j];
+    const PackedVec2 cj = load(gj.x), vj = load(gj.v);
+    const double rmin = std::min(gi.bound, gj.bound);
     const double deep_h = 0.05 * rmin;
-    const double wj = a.omega[j];
+    const double wj = gj.omega;
     PackedVec2 fj = load(a.f[j]);
     double tj = a.torque[j];
     double hmax = 0.0;
@@ -561,8 +564,9 @@ PolygonShadowPair::row_kernel(const PairArrays& arrays, const RowContext& contex
     const bool fast = c.certify && pi.soa != nullptr;
     // Grain i's values once for its row; its force and torque summed in registers, in the
     // order of the pairs, so the sums are those of one update per point.
-    RowGrain gi{load(a.x[i]), load(a.v[i]), load(a.f[i]), a.omega[i], a.torque[i],
-                a.cos[i],     a.sin[i],     a.bound[i],   i};
+    const PairGrain& own = c.grains[i];
+    RowGrain gi{load(own.x), load(own.v), load(a.f[i]), own.omega, a.torque[i],
+                own.cos,     own.sin,     own.bound,    i};
     RowTally row;
     const int last = c.first[i + 1];
     for (int p = c.first[i]; p < last; ++p) {
@@ -574,11 +578,11 @@ PolygonShadowPair::row_kernel(const PairArrays& arrays, const RowContext& contex
             const int j2 = c.partner[p + 2];
             for (int line = 0; line < static_cast<int>(sizeof(SoaBlock)) / 64; ++line)
                 __builtin_prefetch(reinterpret_cast<const char*>(&c.soa[j2]) + 64 * line);
-            __builtin_prefetch(&a.x[j2]);
+            __builtin_prefetch(&c.grains[j2]);
         }
         const std::size_t slot = static_cast<std::size_t>(p);
-        const double reach = gi.bound + a.bound[j] + c.alert;
-        const PackedVec2 d = load(a.x[j]) - gi.x;
+        const double reach = gi.bound + c.grains[j].bound + c.alert;
+        const PackedVec2 d = load(c.grains[j].x) - gi.x;
         if (dot(d, d) >= reach * reach) {
             // The motion clocks bound separations of pairs within reach only.
             c.certificates[slot].drop();
@@ -696,6 +700,7 @@ void PolygonShadowPair::compute_grains(double spring_dt) {
                              certificates_.data(),
                              pair_damping_.data(),
                              soa_.data(),
+                             pair_grain_.data(),
                              vertex_first_.data(),
                              nl.first.data(),
                              nl.partner.data(),

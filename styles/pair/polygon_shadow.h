@@ -40,8 +40,13 @@
 // answer; a pair that leaves reach drops its certificate (the clock's bound assumes reach).
 // Refresh: one pass over the grains writes each one's padded block and advances its clock; a
 // hexagon's block comes from its shape's body-frame block (ShapeBlock) with SSE2, two edges per
-// instruction, the same operations as the scalar rotation. The pair loop keeps the two grains'
-// forces in registers for the pair's points and writes them once.
+// instruction, the same operations as the scalar rotation, and its PairGrain record.
+// Pair loop: a row kernel per grain i (row, row_wide): i read once, its force and torque summed in
+// registers; a pair still separated along its cached axis costs one edge; a pair certified
+// through takes the register path (CertifiedShadow.h: its ends and their law in registers, no
+// search); the others the general path (general_pair: collide() and pair_points), out of line.
+// The same forces bit for bit either way. row_wide is the AVX-512 build of the same kernel, run
+// where the processor has AVX-512 (the build contracts no multiply-add, so again bit for bit).
 #include "api/Style.h"
 #include "contact/ContactHistory.h"
 #include "contact/PairCoefficients.h"
@@ -139,6 +144,12 @@ private:
     struct alignas(64) SoaBlock {
         double value[soa_stride];
     };
+    /// A grain as the row kernel reads it, one cache line: copied from the grains' arrays by
+    /// the refresh, so that a partner costs one line and one base pointer instead of six.
+    struct alignas(64) PairGrain {
+        Vec2 x, v;
+        double omega, bound, cos, sin;
+    };
     /// What a row adds to the step's diagnostics, and the springs it wrote in place.
     struct RowTally {
         double overlap = 0.0;
@@ -154,6 +165,7 @@ private:
         ShadowCertificate* certificates;
         const double* damping;
         const SoaBlock* soa;
+        const PairGrain* grains;
         const int* vertex_first;
         const int* first;
         const int* partner;
@@ -265,6 +277,7 @@ private:
     std::vector<ShapeBlock> shape_block_; ///< per shape of soa_width vertices, its body frame
     std::vector<double> shortest_edge_;   ///< per shape, at unit size
     std::vector<SoaBlock> soa_;
+    std::vector<PairGrain> pair_grain_; ///< per grain, written by the refresh
     // Motion clock per grain (set_soa_clock) and the state it was last advanced from.
     std::vector<double> clock_, turn_;
     std::vector<Vec2> clock_x_;
