@@ -109,6 +109,12 @@ candidate_separations(const double* a, const double* b, const ShadowCertificate&
     return {c0, c1, value(c0), value(c1)};
 }
 
+/// The search of padded_incident_edge (the certificate lapsed or absent): the most anti-parallel
+/// edge normal of I, the certificate renewed. Out of line: the hot loops run it rarely, and
+/// inlined, its loads would be hoisted into every pair.
+int search_incident_edge(const double* I, int nI, double nx, double ny, int ref_id, double turn,
+                         ShadowCertificate* certificate);
+
 /// The incident edge of padded polygon I (nI vertices) for reference normal n: the most
 /// anti-parallel edge normal, the first of equals (a padding edge ties with edge 0, which comes
 /// first); -1 when there is none (NaN normals: the caller's loop decides). With a certificate,
@@ -123,21 +129,7 @@ candidate_separations(const double* a, const double* b, const ShadowCertificate&
     if (certificate != nullptr && certificate->incident_of == ref_id &&
         turn < certificate->incident_expiry)
         return certificate->incident;
-    double d[soa_width];
-    for (int m = 0; m < soa_width; ++m)
-        d[m] = -(nx * I[2 * soa_width + m] + ny * I[3 * soa_width + m]);
-    const int e = first_largest(d);
-    if (certificate != nullptr && e >= 0) {
-        double runner_up = -std::numeric_limits<double>::infinity();
-        for (int m = 0; m < nI; ++m)
-            if (m != e) runner_up = std::max(runner_up, d[m]);
-        certificate->incident_of = static_cast<std::int8_t>(ref_id);
-        certificate->incident = static_cast<std::int8_t>(e);
-        // NaN turns (no clocks) never certify; rounding: d is O(1).
-        certificate->incident_expiry =
-            turn + 0.5 * (d[e] - runner_up) - 1e-12 * (1.0 + std::abs(turn));
-    }
-    return e;
+    return search_incident_edge(I, nI, nx, ny, ref_id, turn, certificate);
 }
 
 } // namespace granula

@@ -417,6 +417,25 @@ int collide(const PolygonView& pi, const PolygonView& pj, ShadowState& state, do
                : collide_pair<false>(pi, pj, state, alert, mode, out, hysteresis, nullptr);
 }
 
+int search_incident_edge(const double* I, int nI, double nx, double ny, int ref_id, double turn,
+                         ShadowCertificate* certificate) {
+    double d[soa_width];
+    for (int m = 0; m < soa_width; ++m)
+        d[m] = -(nx * I[2 * soa_width + m] + ny * I[3 * soa_width + m]);
+    const int e = first_largest(d);
+    if (certificate != nullptr && e >= 0) {
+        double runner_up = -infinity;
+        for (int m = 0; m < nI; ++m)
+            if (m != e) runner_up = std::max(runner_up, d[m]);
+        certificate->incident_of = static_cast<std::int8_t>(ref_id);
+        certificate->incident = static_cast<std::int8_t>(e);
+        // NaN turns (no clocks) never certify; rounding: d is O(1).
+        certificate->incident_expiry =
+            turn + 0.5 * (d[e] - runner_up) - 1e-12 * (1.0 + std::abs(turn));
+    }
+    return e;
+}
+
 void pad_soa(double* out, int n) {
     for (int k = n; k < soa_width; ++k) {
         out[k] = out[0];

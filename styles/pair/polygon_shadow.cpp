@@ -270,19 +270,34 @@ std::size_t PolygonShadowPair::reference_certified_pairs() const {
     return count;
 }
 
-inline void PolygonShadowPair::advance_clock(std::size_t i, double rho, double arm) {
-    const Grains& g = sim_.grains;
-    const double r = std::max(bound_[i], clock_size_[i] * rho);
-    const double moved = norm(g.x[i] - clock_x_[i]) +
-                         std::abs(g.theta[i] - clock_theta_[i]) * (r + arm) +
-                         std::abs(g.size[i] - clock_size_[i]) * rho;
-    clock_[i] += moved * (1.0 + 1e-12); // rounding of the bound itself
-    turn_[i] += std::abs(g.theta[i] - clock_theta_[i]) * (1.0 + 1e-12);
-    clock_x_[i] = g.x[i];
-    clock_theta_[i] = g.theta[i];
-    clock_size_[i] = g.size[i];
-    set_soa_clock(soa_[i].value, clock_[i], turn_[i]);
+namespace {
+
+/// The motion clocks' arrays as raw pointers, for the refresh loop: through members the loop
+/// would reload each base after its every store and call.
+struct ClockArrays {
+    double* clock;
+    double* turn;
+    Vec2* x;
+    double* theta;
+    double* size;
+};
+
+/// Grain i's motion clock (set_soa_clock) from its state now (x, theta, size; bound: its
+/// bounding radius now), into its block; rho: its shape's bounding radius, arm: 4 r_max + alert.
+inline void advance_clock(const ClockArrays& c, std::size_t i, Vec2 x, double theta, double size,
+                          double bound, double rho, double arm, double* block) {
+    const double r = std::max(bound, c.size[i] * rho);
+    const double moved = norm(x - c.x[i]) + std::abs(theta - c.theta[i]) * (r + arm) +
+                         std::abs(size - c.size[i]) * rho;
+    c.clock[i] += moved * (1.0 + 1e-12); // rounding of the bound itself
+    c.turn[i] += std::abs(theta - c.theta[i]) * (1.0 + 1e-12);
+    c.x[i] = x;
+    c.theta[i] = theta;
+    c.size[i] = size;
+    set_soa_clock(block, c.clock[i], c.turn[i]);
 }
+
+} // namespace
 
 namespace {
 
@@ -344,39 +359,55 @@ void PolygonShadowPair::refresh_polygons() {
     // Without certificates nothing reads the clocks: they stand still.
     const bool clocks = certify_;
     if (clocks) clock_rmax_ = rmax;
+    // The loop's arrays in locals (see ClockArrays).
+    const ClockArrays clock{clock_.data(), turn_.data(), clock_x_.data(), clock_theta_.data(),
+                            clock_size_.data()};
+    const Vec2* const x = g.x.data();
+    const Vec2* const v = g.v.data();
+    const double* const omega = g.omega.data();
+    const double* const theta = g.theta.data();
+    const double* const size = g.size.data();
+    const int* const shape = g.shape.data();
+    const double* const cosine = cos_.data();
+    const double* const sine = sin_.data();
+    const double* const bound = bound_.data();
+    SoaBlock* const blocks = soa_.data();
+    PairGrain* const pair_grain = pair_grain_.data();
+    const ShapeBlock* const shape_block = shape_block_.data();
     for (std::size_t i = 0; i < n; ++i) {
-        const ShapeInfo& s = shapes[g.shape[i]];
-        const double c = cos_[i], sn = sin_[i], scale = g.size[i];
-        pair_grain_[i] = PairGrain{g.x[i], g.v[i], g.omega[i], bound_[i], c, sn};
+        const ShapeInfo& s = shapes[shape[i]];
+        const double c = cosine[i], sn = sine[i], scale = size[i];
+        pair_grain[i] = PairGrain{x[i], v[i], omega[i], bound[i], s.count};
         if (s.count <= soa_width) {
             // Straight into the padded block, which is all the narrow phase and the walls read
             // of such a grain (the arrays below stay unwritten for it).
-            double* block = soa_[i].value;
+            double* block = blocks[i].value;
             if (s.count == soa_width) {
                 // No padding but the tail, which only pad_soa writes, always to zero (and
                 // resize zeroed).
-                write_full_block(shape_block_[g.shape[i]], g.x[i], c, sn, scale, block);
+                write_full_block(shape_block[shape[i]], x[i], c, sn, scale, block);
             } else {
                 for (int k = 0; k < s.count; ++k)
-                    set_soa_edge(block, k,
-                                 g.x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn),
+                    set_soa_edge(block, k, x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn),
                                  rotate(shapes.edge_normal[s.first + k], c, sn),
                                  scale * shapes.edge_length[s.first + k]);
                 pad_soa(block, s.count);
             }
-            if (clocks) advance_clock(i, s.bounding_radius, arm);
+            if (clocks)
+                advance_clock(clock, i, x[i], theta[i], scale, bound[i], s.bounding_radius, arm,
+                              block);
             continue;
         }
         double inradius = 1e300;
-        int v = vertex_first_[i];
-        for (int k = 0; k < s.count; ++k, ++v) {
-            vertex_[v] = g.x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn);
-            normal_[v] = rotate(shapes.edge_normal[s.first + k], c, sn);
-            length_[v] = scale * shapes.edge_length[s.first + k];
+        int w = vertex_first_[i];
+        for (int k = 0; k < s.count; ++k, ++w) {
+            vertex_[w] = x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn);
+            normal_[w] = rotate(shapes.edge_normal[s.first + k], c, sn);
+            length_[w] = scale * shapes.edge_length[s.first + k];
             // From the world-frame values, so that the bound is consistent with the separations
             // the narrow phase computes from them.
-            offset_[v] = dot(normal_[v], vertex_[v] - g.x[i]);
-            inradius = std::min(inradius, offset_[v]);
+            offset_[w] = dot(normal_[w], vertex_[w] - x[i]);
+            inradius = std::min(inradius, offset_[w]);
         }
         inradius_[i] = inradius;
     }
@@ -566,7 +597,7 @@ PolygonShadowPair::row_kernel(const PairArrays& arrays, const RowContext& contex
     // order of the pairs, so the sums are those of one update per point.
     const PairGrain& own = c.grains[i];
     RowGrain gi{load(own.x), load(own.v), load(a.f[i]), own.omega, a.torque[i],
-                own.cos,     own.sin,     own.bound,    i};
+                a.cos[i],    a.sin[i],    own.bound,    i};
     RowTally row;
     const int last = c.first[i + 1];
     for (int p = c.first[i]; p < last; ++p) {
@@ -590,7 +621,7 @@ PolygonShadowPair::row_kernel(const PairArrays& arrays, const RowContext& contex
             if constexpr (Friction) PolygonPairHistory::clear_springs(c.records[slot]);
             continue;
         }
-        const int nj = c.vertex_first[j + 1] - c.vertex_first[j];
+        const int nj = c.grains[j].vertices;
         if (fast && nj <= soa_width) {
             const double* const bj = c.soa[j].value;
             PolygonPairHistory::Record& rec = c.records[slot];
@@ -701,7 +732,6 @@ void PolygonShadowPair::compute_grains(double spring_dt) {
                              pair_damping_.data(),
                              soa_.data(),
                              pair_grain_.data(),
-                             vertex_first_.data(),
                              nl.first.data(),
                              nl.partner.data(),
                              static_cast<int>(nl.pair_count()),

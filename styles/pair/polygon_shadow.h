@@ -144,11 +144,13 @@ private:
     struct alignas(64) SoaBlock {
         double value[soa_stride];
     };
-    /// A grain as the row kernel reads it, one cache line: copied from the grains' arrays by
-    /// the refresh, so that a partner costs one line and one base pointer instead of six.
+    /// A grain as the row kernel reads its partners, one cache line: copied from the grains'
+    /// arrays by the refresh, so that a partner costs one line and one base pointer instead of
+    /// six (its vertex count included).
     struct alignas(64) PairGrain {
         Vec2 x, v;
-        double omega, bound, cos, sin;
+        double omega, bound;
+        int vertices;
     };
     /// What a row adds to the step's diagnostics, and the springs it wrote in place.
     struct RowTally {
@@ -166,7 +168,6 @@ private:
         const double* damping;
         const SoaBlock* soa;
         const PairGrain* grains;
-        const int* vertex_first;
         const int* first;
         const int* partner;
         int pair_count;
@@ -234,9 +235,6 @@ private:
     template <bool Friction, bool Record> void compute_walls(double spring_dt);
     void size_buffers();
     void refresh_polygons();
-    /// Grain i's motion clock (set_soa_clock) from its state now; rho: its shape's bounding
-    /// radius, arm: 4 r_max + alert.
-    void advance_clock(std::size_t i, double rho, double arm);
     double match_tolerance(int i) const; ///< spring matching's reach: 5% of the shortest edge
     PolygonView view(int i) const; ///< grain i as the narrow phase sees it (after the refresh)
     void restore_saved_state();
