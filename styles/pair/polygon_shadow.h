@@ -235,6 +235,12 @@ private:
     template <bool Friction, bool Record> void compute_walls(double spring_dt);
     void size_buffers();
     void refresh_polygons();
+    /// refresh_polygons' body, compiled twice like the row kernel: refresh_wide writes the
+    /// hexagons' blocks four edges per instruction (AVX), the same values bit for bit.
+    void refresh_kernel();
+#if GRANULA_WIDE_KERNEL
+    [[gnu::target("avx2,avx512f,avx512vl")]] void refresh_wide();
+#endif
     double match_tolerance(int i) const; ///< spring matching's reach: 5% of the shortest edge
     PolygonView view(int i) const; ///< grain i as the narrow phase sees it (after the refresh)
     void restore_saved_state();
