@@ -303,13 +303,49 @@ namespace {
 
 /// The world-frame edges of a full padded block (a hexagon's) from its shape's body-frame block:
 /// what set_soa_edge(block, k, x + scale rotate(vertex), rotate(normal), scale length) writes,
-/// the same operations in the same order on every element (so the same values, bit for bit).
-/// GCC's vector types, four edges then two: two edges per SSE2 instruction in the baseline build,
-/// four per AVX instruction in the wide one (refresh_wide), from the same source. GCC does not
-/// vectorise the plain loops by itself (it cannot rule out that the shape block and the grain
-/// block overlap).
+/// the same operations in the same order (so the same values, bit for bit), two edges per SSE2
+/// instruction. GCC does not vectorise the plain loops by itself (it cannot rule out that the
+/// shape block and the grain block overlap).
 [[gnu::always_inline]] inline void write_full_block(const ShapeBlock& b, Vec2 x, double c,
                                                     double sn, double scale, double* out) {
+#if defined(__SSE2__)
+    static_assert(soa_width % 2 == 0, "edges in pairs, each array 16-byte aligned in the block");
+    const __m128d cc = _mm_set1_pd(c), ss = _mm_set1_pd(sn), sc = _mm_set1_pd(scale);
+    const __m128d px = _mm_set1_pd(x.x), py = _mm_set1_pd(x.y);
+    for (int k = 0; k < soa_width; k += 2) {
+        const __m128d bvx = _mm_loadu_pd(b.vx + k), bvy = _mm_loadu_pd(b.vy + k);
+        const __m128d bnx = _mm_loadu_pd(b.nx + k), bny = _mm_loadu_pd(b.ny + k);
+        const __m128d vx =
+            _mm_add_pd(px, _mm_mul_pd(sc, _mm_sub_pd(_mm_mul_pd(cc, bvx), _mm_mul_pd(ss, bvy))));
+        const __m128d vy =
+            _mm_add_pd(py, _mm_mul_pd(sc, _mm_add_pd(_mm_mul_pd(ss, bvx), _mm_mul_pd(cc, bvy))));
+        const __m128d nx = _mm_sub_pd(_mm_mul_pd(cc, bnx), _mm_mul_pd(ss, bny));
+        const __m128d ny = _mm_add_pd(_mm_mul_pd(ss, bnx), _mm_mul_pd(cc, bny));
+        _mm_store_pd(out + k, vx);
+        _mm_store_pd(out + soa_width + k, vy);
+        _mm_store_pd(out + 2 * soa_width + k, nx);
+        _mm_store_pd(out + 3 * soa_width + k, ny);
+        _mm_store_pd(out + 4 * soa_width + k, _mm_mul_pd(sc, _mm_loadu_pd(b.length + k)));
+    }
+#else
+    for (int k = 0; k < soa_width; ++k) {
+        const double vx = x.x + scale * (c * b.vx[k] - sn * b.vy[k]);
+        const double vy = x.y + scale * (sn * b.vx[k] + c * b.vy[k]);
+        const double nx = c * b.nx[k] - sn * b.ny[k], ny = sn * b.nx[k] + c * b.ny[k];
+        out[k] = vx;
+        out[soa_width + k] = vy;
+        out[2 * soa_width + k] = nx;
+        out[3 * soa_width + k] = ny;
+        out[4 * soa_width + k] = scale * b.length[k];
+    }
+#endif
+}
+
+/// write_full_block for the wide refresh (refresh_wide): GCC's vector types, four edges then
+/// two, the same operations on every element (so the same values, bit for bit), compiled to AVX
+/// instructions there. (In the baseline build the four-wide half would go through the stack.)
+[[gnu::always_inline]] inline void write_full_block_wide(const ShapeBlock& b, Vec2 x, double c,
+                                                         double sn, double scale, double* out) {
     static_assert(soa_width == 6, "four edges, then two");
     using V4 = double __attribute__((vector_size(32)));
     using V2 = double __attribute__((vector_size(16)));
@@ -341,16 +377,16 @@ void PolygonShadowPair::refresh_polygons() {
 #if GRANULA_WIDE_KERNEL
     if (wide_kernel()) return refresh_wide();
 #endif
-    refresh_kernel();
+    refresh_kernel<false>();
 }
 
 #if GRANULA_WIDE_KERNEL
 void PolygonShadowPair::refresh_wide() {
-    refresh_kernel();
+    refresh_kernel<true>();
 }
 #endif
 
-[[gnu::always_inline]] inline void PolygonShadowPair::refresh_kernel() {
+template <bool Wide> [[gnu::always_inline]] inline void PolygonShadowPair::refresh_kernel() {
     const Grains& g = sim_.grains;
     const Shapes& shapes = sim_.shapes;
     const std::size_t n = g.count();
@@ -393,7 +429,10 @@ void PolygonShadowPair::refresh_wide() {
             if (s.count == soa_width) {
                 // No padding but the tail, which only pad_soa writes, always to zero (and
                 // resize zeroed).
-                write_full_block(shape_block[shape[i]], x[i], c, sn, scale, block);
+                if constexpr (Wide)
+                    write_full_block_wide(shape_block[shape[i]], x[i], c, sn, scale, block);
+                else
+                    write_full_block(shape_block[shape[i]], x[i], c, sn, scale, block);
             } else {
                 for (int k = 0; k < s.count; ++k)
                     set_soa_edge(block, k, x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn),

@@ -186,8 +186,9 @@ private:
     /// registers, general_pair for the others. Compiled twice: for the baseline (row) and, where
     /// the processor has them, with AVX-512's registers (row_wide).
     template <bool Friction, bool Record>
-    RowTally row_kernel(const PairArrays& arrays, const RowContext& context, const PolygonView& pi,
-                        int i, double spring_dt, ShadowPoint* pts);
+    [[gnu::always_inline]] RowTally row_kernel(const PairArrays& arrays, const RowContext& context,
+                                               const PolygonView& pi, int i, double spring_dt,
+                                               ShadowPoint* pts);
     template <bool Friction, bool Record>
     RowTally row(const PairArrays& a, const RowContext& context, const PolygonView& pi, int i,
                  double spring_dt, ShadowPoint* pts);
@@ -235,9 +236,9 @@ private:
     template <bool Friction, bool Record> void compute_walls(double spring_dt);
     void size_buffers();
     void refresh_polygons();
-    /// refresh_polygons' body, compiled twice like the row kernel: refresh_wide writes the
-    /// hexagons' blocks four edges per instruction (AVX), the same values bit for bit.
-    void refresh_kernel();
+    /// refresh_polygons' body, compiled twice like the row kernel: refresh_wide (Wide) writes
+    /// the hexagons' blocks four edges per instruction (AVX), the same values bit for bit.
+    template <bool Wide> [[gnu::always_inline]] void refresh_kernel();
 #if GRANULA_WIDE_KERNEL
     [[gnu::target("avx2,avx512f,avx512vl")]] void refresh_wide();
 #endif
