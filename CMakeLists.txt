@@ -39,11 +39,6 @@ find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutio
 add_library(granula_flags INTERFACE)
 target_compile_options(granula_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                                -Wno-sign-conversion)
-# No fused multiply-add contraction: results must not depend on the instruction set a kernel is
-# compiled for (pair polygon/shadow runs an AVX-512 build of its kernel where the processor has
-# one, and its forces are those of the baseline bit for bit). x86-64's baseline has no FMA, so
-# this changes nothing there.
-target_compile_options(granula_flags INTERFACE -ffp-contract=off)
 if(GRANULA_WERROR)
   target_compile_options(granula_flags INTERFACE -Werror)
 endif()

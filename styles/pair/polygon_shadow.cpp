@@ -120,23 +120,7 @@ void write_shadow_state(BinaryWriter& w, int tag_i, int tag_j, const ShadowState
 
 } // namespace
 
-namespace {
-
-/// Whether this processor runs certified_pair_wide (and the build has it).
-bool processor_runs_wide_kernel() {
-#if GRANULA_WIDE_KERNEL
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx512f") &&
-           __builtin_cpu_supports("avx512vl");
-#else
-    return false;
-#endif
-}
-
-} // namespace
-
-PolygonShadowPair::PolygonShadowPair(Simulation& sim, const Args& args)
-    : Pair(sim), wide_available_(processor_runs_wide_kernel()), wide_(wide_available_) {
+PolygonShadowPair::PolygonShadowPair(Simulation& sim, const Args& args) : Pair(sim) {
     if (!args.empty())
         throw InputError("Illegal pair_style polygon/shadow command: unexpected '" + args[0] + "'");
 }
@@ -341,52 +325,9 @@ namespace {
 #endif
 }
 
-/// write_full_block for the wide refresh (refresh_wide): GCC's vector types, four edges then
-/// two, the same operations on every element (so the same values, bit for bit), compiled to AVX
-/// instructions there. (In the baseline build the four-wide half would go through the stack.)
-[[gnu::always_inline]] inline void write_full_block_wide(const ShapeBlock& b, Vec2 x, double c,
-                                                         double sn, double scale, double* out) {
-    static_assert(soa_width == 6, "four edges, then two");
-    using V4 = double __attribute__((vector_size(32)));
-    using V2 = double __attribute__((vector_size(16)));
-    const auto edges = [&]<class V>(int k) __attribute__((always_inline)) {
-        static_assert(sizeof(V) == 2 * sizeof(double) || sizeof(V) == 4 * sizeof(double));
-        // Through memcpy: the arrays are not aligned to the vectors (and no vector crosses a
-        // function boundary, whose ABI would differ between the builds).
-        V bvx, bvy, bnx, bny, len;
-        std::memcpy(&bvx, b.vx + k, sizeof(V));
-        std::memcpy(&bvy, b.vy + k, sizeof(V));
-        std::memcpy(&bnx, b.nx + k, sizeof(V));
-        std::memcpy(&bny, b.ny + k, sizeof(V));
-        std::memcpy(&len, b.length + k, sizeof(V));
-        const V vx = x.x + scale * (c * bvx - sn * bvy), vy = x.y + scale * (sn * bvx + c * bvy);
-        const V nx = c * bnx - sn * bny, ny = sn * bnx + c * bny, l = scale * len;
-        std::memcpy(out + k, &vx, sizeof(V));
-        std::memcpy(out + soa_width + k, &vy, sizeof(V));
-        std::memcpy(out + 2 * soa_width + k, &nx, sizeof(V));
-        std::memcpy(out + 3 * soa_width + k, &ny, sizeof(V));
-        std::memcpy(out + 4 * soa_width + k, &l, sizeof(V));
-    };
-    edges.template operator()<V4>(0);
-    edges.template operator()<V2>(4);
-}
-
 } // namespace
 
 void PolygonShadowPair::refresh_polygons() {
-#if GRANULA_WIDE_KERNEL
-    if (wide_kernel()) return refresh_wide();
-#endif
-    refresh_kernel<false>();
-}
-
-#if GRANULA_WIDE_KERNEL
-void PolygonShadowPair::refresh_wide() {
-    refresh_kernel<true>();
-}
-#endif
-
-template <bool Wide> [[gnu::always_inline]] inline void PolygonShadowPair::refresh_kernel() {
     const Grains& g = sim_.grains;
     const Shapes& shapes = sim_.shapes;
     const std::size_t n = g.count();
@@ -429,10 +370,7 @@ template <bool Wide> [[gnu::always_inline]] inline void PolygonShadowPair::refre
             if (s.count == soa_width) {
                 // No padding but the tail, which only pad_soa writes, always to zero (and
                 // resize zeroed).
-                if constexpr (Wide)
-                    write_full_block_wide(shape_block[shape[i]], x[i], c, sn, scale, block);
-                else
-                    write_full_block(shape_block[shape[i]], x[i], c, sn, scale, block);
+                write_full_block(shape_block[shape[i]], x[i], c, sn, scale, block);
             } else {
                 for (int k = 0; k < s.count; ++k)
                     set_soa_edge(block, k, x[i] + scale * rotate(shapes.vertex[s.first + k], c, sn),
@@ -716,19 +654,6 @@ PolygonShadowPair::row(const PairArrays& a, const RowContext& context, const Pol
     return row_kernel<Friction, Record>(a, context, pi, i, spring_dt, pts);
 }
 
-#if GRANULA_WIDE_KERNEL
-// The same kernel with AVX-512's 32 vector registers and three-operand instructions, for the
-// processors that have them: the kernel's values then stay in registers. The operations are the
-// same scalar and 2-wide IEEE operations (the build contracts no multiply-add: -ffp-contract=off),
-// so the forces are the same bit for bit (tests/pair/test_polygon_wide_kernel.cpp).
-template <bool Friction, bool Record>
-[[gnu::noinline, gnu::target("avx2,avx512f,avx512vl")]] PolygonShadowPair::RowTally
-PolygonShadowPair::row_wide(const PairArrays& a, const RowContext& context, const PolygonView& pi,
-                            int i, double spring_dt, ShadowPoint* pts) {
-    return row_kernel<Friction, Record>(a, context, pi, i, spring_dt, pts);
-}
-#endif
-
 template <bool Friction, bool Record>
 [[gnu::noinline]] PolygonShadowPair::PairTally
 PolygonShadowPair::general_pair(const PairArrays& a, const PolygonView& pi, int i, int j,
@@ -763,8 +688,7 @@ PolygonShadowPair::general_pair(const PairArrays& a, const PolygonView& pi, int 
     return t;
 }
 
-template <bool Friction, bool Record, bool Wide>
-void PolygonShadowPair::compute_grains(double spring_dt) {
+template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(double spring_dt) {
     Grains& g = sim_.grains;
     const int n = static_cast<int>(g.count());
     const int* const first = sim_.neighbors.first.data();
@@ -793,12 +717,7 @@ void PolygonShadowPair::compute_grains(double spring_dt) {
         if (first[i] == first[i + 1]) continue;
         const PolygonView pi = view(i);
         RowTally t;
-#if GRANULA_WIDE_KERNEL
-        if constexpr (Wide)
-            t = row_wide<Friction, Record>(a, context, pi, i, spring_dt, pts);
-        else
-#endif
-            t = row<Friction, Record>(a, context, pi, i, spring_dt, pts);
+        t = row<Friction, Record>(a, context, pi, i, spring_dt, pts);
         springs += t.springs;
         register_path += t.register_path;
         max_overlap = std::max(max_overlap, t.overlap);
@@ -921,12 +840,8 @@ void PolygonShadowPair::compute() {
     max_overlap_ = 0.0;
     const long long deep_before = deep_contacts_;
     // One dispatch per step to the kernels the scene needs.
-    const bool wide = wide_kernel();
     auto run = [&]<bool F, bool R>(bool walls) {
-        if (walls)
-            compute_walls<F, R>(spring_dt);
-        else
-            wide ? compute_grains<F, R, true>(spring_dt) : compute_grains<F, R, false>(spring_dt);
+        walls ? compute_walls<F, R>(spring_dt) : compute_grains<F, R>(spring_dt);
     };
     auto kernel = [&](bool friction, bool walls) {
         if (friction)

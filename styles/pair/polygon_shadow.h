@@ -41,12 +41,11 @@
 // Refresh: one pass over the grains writes each one's padded block and advances its clock; a
 // hexagon's block comes from its shape's body-frame block (ShapeBlock) with SSE2, two edges per
 // instruction, the same operations as the scalar rotation, and its PairGrain record.
-// Pair loop: a row kernel per grain i (row, row_wide): i read once, its force and torque summed in
+// Pair loop: a row kernel per grain i (row): i read once, its force and torque summed in
 // registers; a pair still separated along its cached axis costs one edge; a pair certified
 // through takes the register path (CertifiedShadow.h: its ends and their law in registers, no
 // search); the others the general path (general_pair: collide() and pair_points), out of line.
-// The same forces bit for bit either way. row_wide is the AVX-512 build of the same kernel, run
-// where the processor has AVX-512 (the build contracts no multiply-add, so again bit for bit).
+// The same forces bit for bit either way.
 #include "api/Style.h"
 #include "contact/ContactHistory.h"
 #include "contact/PairCoefficients.h"
@@ -57,13 +56,6 @@
 #include "styles/pair/polygon_pair_history.h"
 
 #include <vector>
-
-// The AVX-512 build of the pair kernel: GCC or Clang on x86-64 (target attributes, cpu checks).
-#if defined(__x86_64__) && defined(__GNUC__)
-#define GRANULA_WIDE_KERNEL 1
-#else
-#define GRANULA_WIDE_KERNEL 0
-#endif
 
 namespace granula {
 
@@ -107,12 +99,6 @@ public:
     /// Contacting pairs the last compute took through the register path (certified through:
     /// certified_contact and certified_pair_points, no search); the others ran collide().
     std::size_t register_path_pairs() const { return register_path_pairs_; }
-    /// The pair loop's hot kernel in its AVX-512 build (certified_pair_wide), on by default on
-    /// the processors that have AVX-512; off: the baseline x86-64 build. Same forces bit for bit
-    /// either way; this exists to check that they are, and to measure both.
-    void use_wide_kernel(bool on) { wide_ = on; }
-    bool wide_kernel() const { return wide_ && wide_available_; }
-    bool wide_kernel_available() const { return wide_available_; }
 
 private:
     /// What the pair loop reads and writes per grain, as raw pointers (see compute_grains).
@@ -178,13 +164,13 @@ private:
         NormalMode mode;
         double alert;
     };
-    template <bool Friction, bool Record, bool Wide> void compute_grains(double spring_dt);
+    template <bool Friction, bool Record> void compute_grains(double spring_dt);
     /// Pair (i, j) in slot `slot` by the full narrow phase (collide) and pair_points: every pair
     /// that is not certified through, or whose springs need matching.
     /// The pairs of grain i's row (pi: its view): the reach test, the still-separated test and
     /// the path of a pair certified through (certified_contact, certified_pair_points) in
-    /// registers, general_pair for the others. Compiled twice: for the baseline (row) and, where
-    /// the processor has them, with AVX-512's registers (row_wide).
+    /// registers, general_pair for the others; row is its out-of-line instance (a function of
+    /// its own: its registers are not shared with the loop over the rows).
     template <bool Friction, bool Record>
     [[gnu::always_inline]] RowTally row_kernel(const PairArrays& arrays, const RowContext& context,
                                                const PolygonView& pi, int i, double spring_dt,
@@ -192,30 +178,8 @@ private:
     template <bool Friction, bool Record>
     RowTally row(const PairArrays& a, const RowContext& context, const PolygonView& pi, int i,
                  double spring_dt, ShadowPoint* pts);
-#if GRANULA_WIDE_KERNEL
-    template <bool Friction, bool Record>
-    [[gnu::target("avx2,avx512f,avx512vl")]] RowTally
-    row_wide(const PairArrays& a, const RowContext& context, const PolygonView& pi, int i,
-             double spring_dt, ShadowPoint* pts);
-#endif
     /// Pair (i, j) in slot `slot` by the full narrow phase (collide) and pair_points: every pair
     /// that is not certified through, or whose springs need matching.
-    /// Pair (i, j) of grain i's padded block bi: the still-separated test and the path of a
-    /// pair certified through (certified_contact, certified_pair_points); done false when the
-    /// pair needs general_pair. Compiled twice: for the baseline and, where the processor has
-    /// them, with AVX-512's registers (certified_pair_wide).
-    template <bool Friction, bool Record>
-    PairTally certified_pair_kernel(const PairArrays& a, const double* bi, int ni, int i, int j,
-                                    std::size_t slot, double spring_dt);
-    template <bool Friction, bool Record>
-    PairTally certified_pair(const PairArrays& a, const double* bi, int ni, int i, int j,
-                             std::size_t slot, double spring_dt);
-#if GRANULA_WIDE_KERNEL
-    template <bool Friction, bool Record>
-    [[gnu::target("avx2,avx512f,avx512vl")]] PairTally
-    certified_pair_wide(const PairArrays& a, const double* bi, int ni, int i, int j,
-                        std::size_t slot, double spring_dt);
-#endif
     template <bool Friction, bool Record>
     PairTally general_pair(const PairArrays& a, const PolygonView& pi, int i, int j,
                            std::size_t slot, double spring_dt, ShadowPoint* pts);
@@ -236,19 +200,11 @@ private:
     template <bool Friction, bool Record> void compute_walls(double spring_dt);
     void size_buffers();
     void refresh_polygons();
-    /// refresh_polygons' body, compiled twice like the row kernel: refresh_wide (Wide) writes
-    /// the hexagons' blocks four edges per instruction (AVX), the same values bit for bit.
-    template <bool Wide> [[gnu::always_inline]] void refresh_kernel();
-#if GRANULA_WIDE_KERNEL
-    [[gnu::target("avx2,avx512f,avx512vl")]] void refresh_wide();
-#endif
     double match_tolerance(int i) const; ///< spring matching's reach: 5% of the shortest edge
     PolygonView view(int i) const; ///< grain i as the narrow phase sees it (after the refresh)
     void restore_saved_state();
     void update_pair_damping();
 
-    bool wide_available_ = false; ///< this processor and build run certified_pair_wide
-    bool wide_ = false;
     PairCoefficients coeff_;
     NormalMode mode_ = NormalMode::vertex_edge;
     double alert_ = 0.0;

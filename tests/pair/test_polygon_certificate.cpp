@@ -4,8 +4,7 @@
 // must follow exactly the same trajectory with and without certificates, while most contacting
 // pairs do run on one. Without certificates every pair takes the general path (collide() and
 // pair_points); with them most take the pair kernel's register path (certified_contact), so the
-// same comparison checks that path's forces too. And the kernel's AVX-512 build must follow the
-// baseline build's trajectory bit for bit (where the processor has AVX-512).
+// same comparison checks that path's forces too.
 #include "styles/pair/polygon_shadow.h"
 #include "support/Scene.h"
 
@@ -22,7 +21,7 @@ using namespace granula;
 namespace {
 
 struct Pile : test::Scene {
-    explicit Pile(bool certify, bool wide = false) {
+    explicit Pile(bool certify) {
         pair_style("polygon/shadow");
         pair("kn 1e5 mu 0.5 damping 0.3");
         box(-6, 6, 0, 40);
@@ -38,7 +37,6 @@ struct Pile : test::Scene {
         gravity(1.0, 0.0, -1.0);
         dt(2e-4);
         poly().use_certificates(certify);
-        poly().use_wide_kernel(wide);
     }
     PolygonShadowPair& poly() { return dynamic_cast<PolygonShadowPair&>(*sim.pair); }
 };
@@ -87,25 +85,4 @@ TEST(PolygonShadowCertificate, TrajectoryIsTheFullSearchOneBitForBit) {
     RecordProperty("certified_pairs", static_cast<int>(most_certified));
     RecordProperty("points_then", static_cast<int>(contacts_then));
     RecordProperty("reference_certified_pairs", static_cast<int>(most_reference));
-}
-
-TEST(PolygonShadowCertificate, WideKernelFollowsTheBaselineBitForBit) {
-    Pile wide(true, true), baseline(true, false);
-    if (!wide.poly().wide_kernel_available()) GTEST_SKIP() << "this processor has no AVX-512";
-    ASSERT_TRUE(wide.poly().wide_kernel());
-    ASSERT_FALSE(baseline.poly().wide_kernel());
-    wide.setup();
-    baseline.setup();
-    std::size_t most_register = 0;
-    for (int block = 0; block < 40; ++block) {
-        wide.step(500);
-        baseline.step(500);
-        // The same pairs take the register path in both builds.
-        EXPECT_EQ(wide.poly().register_path_pairs(), baseline.poly().register_path_pairs());
-        most_register = std::max(most_register, wide.poly().register_path_pairs());
-    }
-    expect_same_trajectory(wide.sim.grains, baseline.sim.grains);
-    // The wide kernel's register path did run: on most of the settled pile's certified pairs.
-    EXPECT_GT(wide.poly().register_path_pairs(), wide.poly().reference_certified_pairs() / 2);
-    EXPECT_GT(most_register, 0u);
 }

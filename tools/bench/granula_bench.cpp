@@ -15,8 +15,6 @@
 //            --normal edge|common  hex: the polygon force direction (default edge)
 //            --narrow    hex: time the narrow phase alone on the warmed-up scene, frozen
 //                        (time_narrow_phase: full search, certified, reference certified)
-//            --generic   hex: the pair kernel's baseline x86-64 build even where the processor
-//                        runs its AVX-512 build (the default there; the same forces)
 // Prints one line per repeat and a final median line, in wall-clock and in process CPU time:
 // CPU time is what to compare on a shared machine (other processes do not inflate it). Walls
 // replace the periodic sides: they sit just outside the packing, fixed.
@@ -295,7 +293,7 @@ int main(int argc, char** argv) try {
     const std::string file = argv[2];
     std::vector<std::string> positional;
     double mu = 0.5;
-    bool record = false, as_clumps = false, narrow = false, generic = false;
+    bool record = false, as_clumps = false, narrow = false;
     long long thermo_every = 0; // --thermo N
     std::string normal = "edge";
     int replicate = 1; // discs: tile the periodic packing R x R times (LAMMPS's replicate)
@@ -311,8 +309,6 @@ int main(int argc, char** argv) try {
             replicate = std::atoi(argv[++a]);
         else if (arg == "--narrow")
             narrow = true;
-        else if (arg == "--generic")
-            generic = true;
         else if (arg == "--as-clumps")
             as_clumps = true;
         else if (arg == "--normal" && a + 1 < argc)
@@ -380,9 +376,6 @@ int main(int argc, char** argv) try {
         in.one("thermo_style custom step c_bench_z");
         in.one(fmt::format("thermo {}", thermo_every));
     }
-    if (kind == "hex" && generic)
-        if (auto* poly = dynamic_cast<PolygonShadowPair*>(sim.pair.get()))
-            poly->use_wide_kernel(false);
     sim.run(2000, true, false); // warm-up: springs formed, caches warm
     if (narrow) {
         if (kind != "hex") throw InputError("--narrow is for the hex scene");
@@ -408,11 +401,10 @@ int main(int argc, char** argv) try {
     if (kind == "hex") {
         if (const auto* poly = dynamic_cast<const PolygonShadowPair*>(sim.pair.get()))
             std::cout << fmt::format("narrow phase: {} of {} neighbour pairs certified, {} with "
-                                     "their reference edge too, {} through the register path; "
-                                     "pair kernel: {}\n",
+                                     "their reference edge too, {} through the register path\n",
                                      poly->certified_pairs(), sim.neighbors.pair_count(),
-                                     poly->reference_certified_pairs(), poly->register_path_pairs(),
-                                     poly->wide_kernel() ? "AVX-512" : "x86-64 baseline");
+                                     poly->reference_certified_pairs(),
+                                     poly->register_path_pairs());
         const ContactCount c = count_contacts(sim);
         std::cout << fmt::format("contacts: {} grain-grain points in {} pairs ({} edge-edge), {} "
                                  "wall points, z = {:.3f}; {} neighbour pairs\n",

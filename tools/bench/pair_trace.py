@@ -18,24 +18,9 @@ skip = int(os.environ.get("PAIR_SKIP", "300"))
 gdb.execute("set pagination off")
 gdb.execute("set confirm off")
 gdb.execute("set breakpoint pending off")
-# PolygonShadowPair::compute_grains<true, false, ...>: frictional, no contact table; the wide
-# kernel's loop where the build and processor have it (what the bench runs), else the baseline's
-# (PAIR_GENERIC=1 traces the baseline's, which the bench runs with --generic); the names of
-# builds before the wide kernel last.
-generic = os.environ.get("PAIR_GENERIC", "") == "1"
-names = ([] if generic else ["_ZN7granula17PolygonShadowPair14compute_grainsILb1ELb0ELb1EEEvd"]) + [
-    "_ZN7granula17PolygonShadowPair14compute_grainsILb1ELb0ELb0EEEvd",
-    "_ZN7granula17PolygonShadowPair14compute_grainsILb1ELb0EEEvd",
-]
-for name in names:
-    try:
-        gdb.execute("break " + name)
-        break
-    except gdb.error:
-        continue
-else:
-    raise gdb.GdbError("pair_trace: no pair loop in this build")
-gdb.execute("run hex %s 3 1%s > /dev/null" % (data, " --generic" if generic else ""))
+# PolygonShadowPair::compute_grains<true, false>: frictional, no contact table.
+gdb.execute("break _ZN7granula17PolygonShadowPair14compute_grainsILb1ELb0EEEvd")
+gdb.execute("run hex %s 3 1 > /dev/null" % data)
 gdb.execute("ignore 1 2001")
 gdb.execute("continue")
 gdb.execute("delete")
@@ -47,17 +32,14 @@ def pc():
 
 
 # The marker: the first prefetch (the loop's prefetch of the partner) in the code of the function
-# that runs a row's pairs where the build has one (row_wide or row, the kernel the loop calls),
-# else in the loop's own code after its entry, where the breakpoint stopped.
+# that runs a row's pairs where the build has one (row), else in the loop's own code after its
+# entry, where the breakpoint stopped.
 start = pc()
-for row in ([] if generic else ["row_wide"]) + ["row"]:
-    listing = gdb.execute("info functions PolygonShadowPair::%s<" % row, to_string=True)
-    wanted = "PolygonShadowPair::%s<true, false>(" % row
-    found = [l.split()[0] for l in listing.splitlines()
-             if l.strip().startswith("0x") and wanted in l]
-    if found:
-        start = int(found[0], 16)
-        break
+listing = gdb.execute("info functions PolygonShadowPair::row<", to_string=True)
+found = [l.split()[0] for l in listing.splitlines()
+         if l.strip().startswith("0x") and "PolygonShadowPair::row<true, false>(" in l]
+if found:
+    start = int(found[0], 16)
 marker = None
 for ins in arch.disassemble(start, start + 65536, 20000):
     if ins["asm"].startswith("prefetch"):
