@@ -102,7 +102,7 @@ struct CandidateSeparations {
 };
 [[gnu::always_inline]] inline CandidateSeparations
 candidate_separations(const double* a, const double* b, const ShadowCertificate& certificate) {
-    const auto value = [&](int c) {
+    const auto value = [&](int c) __attribute__((always_inline)) {
         return c < soa_width ? separation_across(a, c, b) : separation_across(b, c - soa_width, a);
     };
     const int c0 = certificate.candidate[0], c1 = certificate.candidate[1];
