@@ -1,9 +1,8 @@
 #pragma once
 // The computations on padded blocks (PolygonView::soa) that collide() and the pair kernel's
 // shortcuts (CertifiedShadow.h) share, so that both compute the same values from the same
-// doubles by the same operations, bit for bit. Inlined by force: the pair kernel's AVX-512 build
-// (pair polygon/shadow) would otherwise call them, with every vector register spilled around
-// each call.
+// doubles by the same operations, bit for bit. Inlined by force: GCC left some of them (and a
+// lambda of one) as calls in the pair kernel, with its vector registers spilled around each.
 #include "geometry/ShadowOverlap.h"
 
 #include <algorithm>
