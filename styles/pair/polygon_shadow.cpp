@@ -649,9 +649,20 @@ PolygonShadowPair::row_kernel(const PairArrays& arrays, const RowContext& contex
 
 template <bool Friction, bool Record>
 [[gnu::noinline]] PolygonShadowPair::RowTally
-PolygonShadowPair::row(const PairArrays& a, const RowContext& context, const PolygonView& pi, int i,
-                       double spring_dt, ShadowPoint* pts) {
-    return row_kernel<Friction, Record>(a, context, pi, i, spring_dt, pts);
+PolygonShadowPair::rows(const PairArrays& a, const RowContext& context, int n, double spring_dt,
+                        ShadowPoint* pts) {
+    RowTally total;
+    for (int i = 0; i < n; ++i) {
+        if (context.first[i] == context.first[i + 1]) continue;
+        const PolygonView pi = view(i);
+        const RowTally t = row_kernel<Friction, Record>(a, context, pi, i, spring_dt, pts);
+        total.springs += t.springs;
+        total.register_path += t.register_path;
+        total.overlap = std::max(total.overlap, t.overlap);
+        total.deep += t.deep;
+        total.switches += t.switches;
+    }
+    return total;
 }
 
 template <bool Friction, bool Record>
@@ -691,7 +702,6 @@ PolygonShadowPair::general_pair(const PairArrays& a, const PolygonView& pi, int 
 template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(double spring_dt) {
     Grains& g = sim_.grains;
     const int n = static_cast<int>(g.count());
-    const int* const first = sim_.neighbors.first.data();
     const PairArrays a{g.x.data(),      g.v.data(),    g.omega.data(), g.f.data(),
                        g.torque.data(), bound_.data(), cos_.data(),    sin_.data()};
     double max_overlap = max_overlap_;
@@ -712,23 +722,15 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                              certify_,
                              mode_,
                              alert_};
-    std::size_t springs = 0, register_path = 0;
-    for (int i = 0; i < n; ++i) {
-        if (first[i] == first[i + 1]) continue;
-        const PolygonView pi = view(i);
-        RowTally t;
-        t = row<Friction, Record>(a, context, pi, i, spring_dt, pts);
-        springs += t.springs;
-        register_path += t.register_path;
-        max_overlap = std::max(max_overlap, t.overlap);
-        deep_contacts += t.deep;
-        reference_switches += t.switches;
-    }
+    const RowTally t = rows<Friction, Record>(a, context, n, spring_dt, pts);
+    max_overlap = std::max(max_overlap, t.overlap);
+    deep_contacts += t.deep;
+    reference_switches += t.switches;
     max_overlap_ = max_overlap;
     deep_contacts_ += deep_contacts;
     reference_switches_ += reference_switches;
-    history_.add_written(springs);
-    register_path_pairs_ = register_path;
+    history_.add_written(t.springs);
+    register_path_pairs_ = t.register_path;
 }
 
 template <bool Friction, bool Record> void PolygonShadowPair::compute_walls(double spring_dt) {

@@ -176,8 +176,8 @@ private:
                                                const PolygonView& pi, int i, double spring_dt,
                                                ShadowPoint* pts);
     template <bool Friction, bool Record>
-    RowTally row(const PairArrays& a, const RowContext& context, const PolygonView& pi, int i,
-                 double spring_dt, ShadowPoint* pts);
+    RowTally rows(const PairArrays& a, const RowContext& context, int n, double spring_dt,
+                  ShadowPoint* pts);
     /// Pair (i, j) in slot `slot` by the full narrow phase (collide) and pair_points: every pair
     /// that is not certified through, or whose springs need matching.
     template <bool Friction, bool Record>

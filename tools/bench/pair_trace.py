@@ -35,9 +35,9 @@ def pc():
 # that runs a row's pairs where the build has one (row), else in the loop's own code after its
 # entry, where the breakpoint stopped.
 start = pc()
-listing = gdb.execute("info functions PolygonShadowPair::row<", to_string=True)
+listing = gdb.execute("info functions PolygonShadowPair::row", to_string=True)
 found = [l.split()[0] for l in listing.splitlines()
-         if l.strip().startswith("0x") and "PolygonShadowPair::row<true, false>(" in l]
+         if l.strip().startswith("0x") and ("PolygonShadowPair::rows<true, false>(" in l or "PolygonShadowPair::row<true, false>(" in l)]
 if found:
     start = int(found[0], 16)
 marker = None
