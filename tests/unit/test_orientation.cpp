@@ -1,7 +1,7 @@
 // cos_sin (src/grains/Orientation.cpp): the world frame of every grain comes from it each step. It
-// calls libmvec's vector cos and sin (the AVX2 variants where the CPU has them), so it is checked
+// calls libmvec's vector cos and sin (within 4 ulp, their documented bound), so it is checked
 // against long double references over the angles a run meets, and a grain's cos and sin must not
-// depend on where the grain sits in the array (the last angles of an array take another path).
+// depend on where the grain sits in the array (a vector loop's remainder takes another path).
 #include "grains/Orientation.h"
 
 #include <gtest/gtest.h>
