@@ -62,9 +62,6 @@ add_library(granula_core STATIC ${GRANULA_CORE_SOURCES})
 target_include_directories(granula_core PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
 target_link_libraries(granula_core PUBLIC granula_flags fmt::fmt Eigen3::Eigen ZLIB::ZLIB)
 target_compile_definitions(granula_core PUBLIC GRANULA_VERSION="${PROJECT_VERSION}")
-# Only this file: fast-math makes glibc declare its vector sin/cos (libmvec); see the file.
-set_source_files_properties(${PROJECT_SOURCE_DIR}/src/grains/Orientation.cpp
-                            PROPERTIES COMPILE_OPTIONS "-ffast-math")
 
 # VTK helpers of dump vtk (the libdeflate compressor). The executables take the styles as objects,
 # so they link this library themselves.
