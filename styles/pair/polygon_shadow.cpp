@@ -572,18 +572,19 @@ PolygonShadowPair::deep_pair_points(PairArrays a, const ShadowPoint* pts, int co
 }
 
 template <bool Friction, bool Record>
-[[gnu::always_inline]] inline PolygonShadowPair::RowTally
-PolygonShadowPair::row_kernel(const PairArrays& arrays, const RowContext& context,
-                              const PolygonView& pi, int i, double spring_dt, ShadowPoint* pts) {
-    const RowContext c = context; // in registers (see RowContext)
-    const PairArrays a = arrays;
-    const bool fast = c.certify && pi.soa != nullptr;
+[[gnu::always_inline]] inline void
+PolygonShadowPair::row_kernel(const PairArrays& a, const RowContext& c, int i, double spring_dt,
+                              ShadowPoint* pts, RowTally& row) {
+    // Grain i's padded block, which is all the register path reads of it (none for a polygon of
+    // more than soa_width vertices: general_pair then sees its view).
+    const int ni = c.grains[i].vertices;
+    const double* const bi = ni <= soa_width ? c.soa[i].value : nullptr;
+    const bool fast = c.certify && bi != nullptr;
     // Grain i's values once for its row; its force and torque summed in registers, in the
     // order of the pairs, so the sums are those of one update per point.
     const PairGrain& own = c.grains[i];
     RowGrain gi{load(own.x), load(own.v), load(a.f[i]), own.omega, a.torque[i],
                 a.cos[i],    a.sin[i],    own.bound,    i};
-    RowTally row;
     const int last = c.first[i + 1];
     for (int p = c.first[i]; p < last; ++p) {
         const int j = c.partner[p];
@@ -610,7 +611,7 @@ PolygonShadowPair::row_kernel(const PairArrays& arrays, const RowContext& contex
         if (fast && nj <= soa_width) {
             const double* const bj = c.soa[j].value;
             PolygonPairHistory::Record& rec = c.records[slot];
-            if (still_separated(pi.soa, pi.n, bj, nj, rec.shadow, c.alert)) {
+            if (still_separated(bi, ni, bj, nj, rec.shadow, c.alert)) {
                 // No point: the pair's springs die, as general_pair's would.
                 if constexpr (Friction) PolygonPairHistory::clear_springs(rec);
                 continue;
@@ -622,8 +623,8 @@ PolygonShadowPair::row_kernel(const PairArrays& arrays, const RowContext& contex
                 return certified_pair_points<Friction, Record>(a, c, gi, lo, hi, j, slot, spring_dt,
                                                                row);
             };
-            if (certified_contact(pi.soa, pi.n, bj, nj, rec.shadow, c.certificates[slot], c.alert,
-                                  c.mode, law)) {
+            if (certified_contact(bi, ni, bj, nj, rec.shadow, c.certificates[slot], c.alert, c.mode,
+                                  law)) {
                 ++row.register_path;
                 continue;
             }
@@ -632,7 +633,7 @@ PolygonShadowPair::row_kernel(const PairArrays& arrays, const RowContext& contex
         // record untouched, and reads and writes i's force in memory.
         store(a.f[i], gi.f);
         a.torque[i] = gi.torque;
-        const PairTally t = general_pair<Friction, Record>(a, pi, i, j, slot, spring_dt, pts);
+        const PairTally t = general_pair<Friction, Record>(a, i, j, slot, spring_dt, pts);
         gi.f = load(a.f[i]);
         gi.torque = a.torque[i];
         row.overlap = std::max(row.overlap, t.overlap);
@@ -641,34 +642,31 @@ PolygonShadowPair::row_kernel(const PairArrays& arrays, const RowContext& contex
     }
     store(a.f[i], gi.f);
     a.torque[i] = gi.torque;
-    // A copy: `row` itself stays a local (in registers) instead of being the return slot,
-    // which is memory the compiler would update at every pair.
-    const RowTally out = row;
-    return out;
 }
 
 template <bool Friction, bool Record>
 [[gnu::noinline]] PolygonShadowPair::RowTally
-PolygonShadowPair::rows(const PairArrays& a, const RowContext& context, int n, double spring_dt,
-                        ShadowPoint* pts) {
-    RowTally total;
-    for (int i = 0; i < n; ++i) {
-        if (context.first[i] == context.first[i + 1]) continue;
-        const PolygonView pi = view(i);
-        const RowTally t = row_kernel<Friction, Record>(a, context, pi, i, spring_dt, pts);
-        total.springs += t.springs;
-        total.register_path += t.register_path;
-        total.overlap = std::max(total.overlap, t.overlap);
-        total.deep += t.deep;
-        total.switches += t.switches;
-    }
-    return total;
+PolygonShadowPair::rows(const PairArrays& arrays, const RowContext& context, int n,
+                        double spring_dt, ShadowPoint* pts) {
+    // Copied into locals once for all the rows (see RowContext): then in registers, or in stack
+    // slots the row kernel reloads, instead of reloaded from the style after every store.
+    const RowContext c = context;
+    const PairArrays a = arrays;
+    RowTally tally;
+    for (int i = 0; i < n; ++i)
+        if (c.first[i] != c.first[i + 1])
+            row_kernel<Friction, Record>(a, c, i, spring_dt, pts, tally);
+    // A copy: `tally` itself stays a local (in registers) instead of being the return slot,
+    // which is memory the compiler would update at every pair.
+    const RowTally out = tally;
+    return out;
 }
 
 template <bool Friction, bool Record>
 [[gnu::noinline]] PolygonShadowPair::PairTally
-PolygonShadowPair::general_pair(const PairArrays& a, const PolygonView& pi, int i, int j,
-                                std::size_t slot, double spring_dt, ShadowPoint* pts) {
+PolygonShadowPair::general_pair(const PairArrays& a, int i, int j, std::size_t slot,
+                                double spring_dt, ShadowPoint* pts) {
+    const PolygonView pi = view(i);
     ShadowState& st = history_[slot].shadow;
     const PolygonView pj = view(j);
     const int ref_body = st.ref_body, ref_edge = st.ref_edge;

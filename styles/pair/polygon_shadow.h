@@ -165,24 +165,23 @@ private:
         double alert;
     };
     template <bool Friction, bool Record> void compute_grains(double spring_dt);
-    /// Pair (i, j) in slot `slot` by the full narrow phase (collide) and pair_points: every pair
-    /// that is not certified through, or whose springs need matching.
-    /// The pairs of grain i's row (pi: its view): the reach test, the still-separated test and
-    /// the path of a pair certified through (certified_contact, certified_pair_points) in
-    /// registers, general_pair for the others; row is its out-of-line instance (a function of
-    /// its own: its registers are not shared with the loop over the rows).
+    /// The pairs of grain i's row: the reach test, the still-separated test and the path of a
+    /// pair certified through (certified_contact, certified_pair_points) in registers,
+    /// general_pair for the others; adds to tally. a, c and tally are the caller's locals (rows
+    /// copies the style's arrays once).
     template <bool Friction, bool Record>
-    [[gnu::always_inline]] RowTally row_kernel(const PairArrays& arrays, const RowContext& context,
-                                               const PolygonView& pi, int i, double spring_dt,
-                                               ShadowPoint* pts);
+    [[gnu::always_inline]] void row_kernel(const PairArrays& a, const RowContext& c, int i,
+                                           double spring_dt, ShadowPoint* pts, RowTally& tally);
+    /// Every row, 0 to n - 1: the pair loop's out-of-line function (its registers are its own),
+    /// with the row kernel inlined.
     template <bool Friction, bool Record>
     RowTally rows(const PairArrays& a, const RowContext& context, int n, double spring_dt,
                   ShadowPoint* pts);
     /// Pair (i, j) in slot `slot` by the full narrow phase (collide) and pair_points: every pair
     /// that is not certified through, or whose springs need matching.
     template <bool Friction, bool Record>
-    PairTally general_pair(const PairArrays& a, const PolygonView& pi, int i, int j,
-                           std::size_t slot, double spring_dt, ShadowPoint* pts);
+    PairTally general_pair(const PairArrays& a, int i, int j, std::size_t slot, double spring_dt,
+                           ShadowPoint* pts);
     /// The law at the points of pair p (i, j) that collide() wrote (Points > 0: their count).
     template <bool Friction, bool Record, int Points>
     PairTally pair_points(const PairArrays& a, const ShadowPoint* pts, int count, int i, int j,
