@@ -4,22 +4,18 @@
 // operation is compared by its bits.
 #include "core/PackedVec2.h"
 
+#include "support/Bits.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <random>
 
 using namespace granula;
+using granula::test::bits;
 
 namespace {
-
-std::uint64_t bits(double v) {
-    std::uint64_t b;
-    std::memcpy(&b, &v, sizeof b);
-    return b;
-}
 
 ::testing::AssertionResult same(double packed, double plain) {
     if (bits(packed) == bits(plain)) return ::testing::AssertionSuccess();

@@ -4,23 +4,19 @@
 // depend on where the grain sits in the array (a vector loop's remainder takes another path).
 #include "grains/Orientation.h"
 
+#include "support/Bits.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <random>
 #include <vector>
 
 using namespace granula;
+using granula::test::bits;
 
 namespace {
-
-std::uint64_t bits(double v) {
-    std::uint64_t b;
-    std::memcpy(&b, &v, sizeof b);
-    return b;
-}
 
 /// The error of `value` against the exact `reference`, in units of the last place of the double
 /// nearest the reference.
@@ -32,7 +28,7 @@ double ulps(double value, long double reference) {
 
 } // namespace
 
-TEST(Orientation, CosAndSinWithinFourUlpsOfTheExactValues) {
+TEST(CosSin, CosAndSinWithinFourUlpsOfTheExactValues) {
     std::mt19937_64 rng(20261220);
     std::vector<double> theta;
     // Orientations of a run (a few turns either way), long runs' (hundreds of turns), small
@@ -64,7 +60,7 @@ TEST(Orientation, CosAndSinWithinFourUlpsOfTheExactValues) {
     EXPECT_EQ(bits(s[theta.size() - 2]), bits(0.0));
 }
 
-TEST(Orientation, AnAnglesCosAndSinDoNotDependOnItsPlaceInTheArray) {
+TEST(CosSin, AnAnglesCosAndSinDoNotDependOnItsPlaceInTheArray) {
     const std::vector<double> angles{0.3,  -2.7182818, 12.5663706, 1e-7, 3.1415926535897931,
                                      -0.5, 7.25,       100.125,    -33.3};
     std::vector<double> c_ref, s_ref;
