@@ -702,8 +702,6 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
     const int n = static_cast<int>(g.count());
     const PairArrays a{g.x.data(),      g.v.data(),    g.omega.data(), g.f.data(),
                        g.torque.data(), bound_.data(), cos_.data(),    sin_.data()};
-    double max_overlap = max_overlap_;
-    long long deep_contacts = 0, reference_switches = 0;
     ShadowPoint pts[4]; // general_pair's (once: its default values cost a memset)
     const NeighborList& nl = sim_.neighbors;
     const RowContext context{history_.data(),
@@ -721,12 +719,9 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                              mode_,
                              alert_};
     const RowTally t = rows<Friction, Record>(a, context, n, spring_dt, pts);
-    max_overlap = std::max(max_overlap, t.overlap);
-    deep_contacts += t.deep;
-    reference_switches += t.switches;
-    max_overlap_ = max_overlap;
-    deep_contacts_ += deep_contacts;
-    reference_switches_ += reference_switches;
+    max_overlap_ = std::max(max_overlap_, t.overlap);
+    deep_contacts_ += t.deep;
+    reference_switches_ += t.switches;
     history_.add_written(t.springs);
     register_path_pairs_ = t.register_path;
 }
