@@ -32,12 +32,13 @@ def pc():
 
 
 # The marker: the first prefetch (the loop's prefetch of the partner) in the code of the function
-# that runs a row's pairs where the build has one (row), else in the loop's own code after its
-# entry, where the breakpoint stopped.
+# that runs the rows' pairs where the build has one (rows; row in builds before 18a1fb3), else in
+# the loop's own code after its entry, where the breakpoint stopped.
 start = pc()
 listing = gdb.execute("info functions PolygonShadowPair::row", to_string=True)
+names = ("PolygonShadowPair::rows<true, false>(", "PolygonShadowPair::row<true, false>(")
 found = [l.split()[0] for l in listing.splitlines()
-         if l.strip().startswith("0x") and ("PolygonShadowPair::rows<true, false>(" in l or "PolygonShadowPair::row<true, false>(" in l)]
+         if l.strip().startswith("0x") and any(name in l for name in names)]
 if found:
     start = int(found[0], 16)
 marker = None
