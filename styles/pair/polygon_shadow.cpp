@@ -496,71 +496,105 @@ PolygonShadowPair::pair_points(const PairArrays& a, const ShadowPoint* pts, int 
 
 template <bool Friction, bool Record>
 [[gnu::always_inline]] inline bool
-PolygonShadowPair::certified_pair_points(const PairArrays& a, const RowContext& c, RowGrain& gi,
-                                         const ContactEnd& lo, const ContactEnd& hi, int j,
+PolygonShadowPair::certified_pair_points(const PairArrays& a, const RowContext& c,
+                                         const PairOwner& gi, const ContactEnds& e, int j,
                                          std::size_t p, double spring_dt, RowTally& tally) {
     PolygonPairHistory::Record& rec = c.records[p];
-    const bool lo_in = lo.h > 0.0, hi_in = hi.h > 0.0;
+    const LaneMask penetrates = e.h > 0.0;
+    const bool lo_in = penetrates[0] != 0, hi_in = penetrates[1] != 0;
     const int count = (lo_in ? 1 : 0) + (hi_in ? 1 : 0);
-    double xi0 = 0.0, xi1 = 0.0;
+    Lanes xi{0.0, 0.0};
     if constexpr (Friction) {
         // match_in_order's test: the penetrating points carry the inline springs' features, in
-        // order (a spring that dies last is fine: the record keeps the first ones).
-        const std::uint32_t id0 = lo_in ? lo.id : hi.id;
-        if (rec.springs > PolygonPairHistory::inline_springs || count > rec.springs ||
-            rec.feature[0] != id0 || (count == 2 && rec.feature[1] != hi.id))
+        // order (a spring that dies last is fine: the record keeps the first ones). One branch,
+        // taken almost never, rather than one per term (count == 2 is random).
+        const std::uint32_t first = pick(lo_in, e.id[0], e.id[1]);
+        if ((rec.springs > PolygonPairHistory::inline_springs) | (count > rec.springs) |
+            (rec.feature[0] != first) | ((count == 2) & (rec.feature[1] != e.id[1])))
             return false;
-        xi0 = rec.xi[0];
-        xi1 = rec.xi[1];
+        // The high end's spring is the second when the low end penetrates, else the first.
+        xi = lanes(rec.xi[0], rec.xi[lo_in ? 1 : 0]);
     }
-    // pair_points' arithmetic, point by point in the same order, on values in registers
-    // (PackedVec2: the same operations as Vec2's, so the same forces bit for bit).
+    // pair_points' arithmetic for both ends at once, lane by lane (the same operations as
+    // Vec2's on the same doubles, so the same forces bit for bit); an end that does not
+    // penetrate is computed too and then left out by masks, so that which ends penetrate costs
+    // no branch.
     const int i = gi.index;
-    ContactLaw point_law = c.law;
-    if constexpr (Friction) point_law.mu = pair_friction(c.grain_mu, i, j, c.law.mu, c.mu_override);
+    const ContactLaw& law = c.law;
+    const double mu = Friction ? pair_friction(c.grain_mu, i, j, law.mu, c.mu_override) : 0.0;
     const double gn = c.damping[p];
     const PairGrain& gj = c.grains[j];
-    const PackedVec2 cj = load(gj.x), vj = load(gj.v);
     const double rmin = std::min(gi.bound, gj.bound);
     const double deep_h = 0.05 * rmin;
-    const double wj = gj.omega;
-    PackedVec2 fj = load(a.f[j]);
-    double tj = a.torque[j];
-    double hmax = 0.0;
-    int deep = 0;
-    const ContactType type = count == 2 ? ContactType::edge_edge : ContactType::corner_edge;
-    const auto point = [&](const ContactEnd& q, int rank, double xi)
-        __attribute__((always_inline)) {
-        const PackedVec2 ri = q.x - gi.x, rj = q.x - cj;
-        const PackedVec2 vrel = (vj + cross(wj, rj)) - (gi.v + cross(gi.omega, ri));
-        const ContactForce cf = contact_force_from_rates(point_law, q.h, -dot(vrel, q.n),
-                                                         Friction ? dot(vrel, perp(q.n)) : 0.0, gn,
-                                                         xi, spring_dt, Friction);
-        if constexpr (Friction) // to_body: rotated by the grain's inverse rotation
-            PolygonPairHistory::set_inline(rec, rank, q.id, xi,
-                                           unpack(rotate(ri, gi.cos, -gi.sin)));
-        const PackedVec2 F = cf.fn * q.n + cf.ft * perp(q.n);
-        gi.f = gi.f - F;
-        fj = fj + F;
-        gi.torque -= cross(ri, F);
-        tj += cross(rj, F);
-        hmax = std::max(hmax, q.h);
-        deep += q.h > deep_h ? 1 : 0;
-        if constexpr (Record)
-            sim_.contacts.points.push_back(
-                ContactPoint{i, j, q.id, unpack(q.x), unpack(q.n), q.h, cf.fn, cf.ft, type,
-                             static_cast<std::uint8_t>(count), cf.sliding});
-    };
-    if (lo_in) point(lo, 0, xi0);
-    if (hi_in) point(hi, count - 1, count == 2 ? xi1 : xi0);
+    const double wi = gi.omega, wj = gj.omega;
+    const Lanes rix = e.x - x_of(gi.x), riy = e.y - y_of(gi.x);
+    const Lanes rjx = e.x - gj.x.x, rjy = e.y - gj.x.y;
+    // vrel = (vj + wj x rj) - (vi + wi x ri), w x r = (w (-r.y), w r.x)
+    const Lanes vx = (gj.v.x + wj * -rjy) - (x_of(gi.v) + wi * -riy);
+    const Lanes vy = (gj.v.y + wj * rjx) - (y_of(gi.v) + wi * rix);
+    // contact_force_from_rates at each end: hdot = -vrel.n, vt = vrel.perp(n)
+    const Lanes hdot = -(vx * e.nx + vy * e.ny);
+    Lanes fn = law.kn * e.h + gn * hdot;
+    fn = select(fn < 0.0, broadcast(0.0), fn);
+    Lanes ft{0.0, 0.0};
+    LaneMask sliding{0, 0};
     if constexpr (Friction) {
+        const Lanes vt = vx * -e.ny + vy * e.nx;
+        xi = xi + vt * spring_dt;
+        ft = -law.kt * xi;
+        const Lanes cap = mu * fn;
+        // (An end that does not penetrate may exceed its cap of 0: it is left out here too, or
+        // the branch below would follow which ends penetrate.)
+        sliding = (abs(ft) > cap) & penetrates;
+        if (sliding[0] | sliding[1]) { // rare in a dense packing: predicted
+            const Lanes capped = select(ft > 0.0, cap, -cap);
+            ft = select(sliding, capped, ft);
+            xi = select(sliding, -capped / law.kt, xi);
+        }
+    }
+    // F = fn n + ft perp(n); the torques cross(r, F) = r.x F.y - r.y F.x
+    const Lanes Fx = fn * e.nx + ft * -e.ny, Fy = fn * e.ny + ft * e.nx;
+    const Lanes ti = rix * Fy - riy * Fx, tj = rjx * Fy - rjy * Fx;
+    // Accumulated end by end, low then high, as one update per point: an end left out adds -0
+    // (to a sum that adds) or +0 (to one that subtracts), which changes no bit.
+    const Lanes sub_x = keep_or_plus_zero(penetrates, Fx),
+                sub_y = keep_or_plus_zero(penetrates, Fy);
+    const Lanes add_x = keep_or_minus_zero(penetrates, Fx),
+                add_y = keep_or_minus_zero(penetrates, Fy);
+    const Lanes sub_t = keep_or_plus_zero(penetrates, ti),
+                add_t = keep_or_minus_zero(penetrates, tj);
+    PackedVec2 fi = load(a.f[i]);
+    fi = (fi - pack(sub_x[0], sub_y[0])) - pack(sub_x[1], sub_y[1]);
+    store(a.f[i], fi);
+    a.torque[i] = (a.torque[i] - sub_t[0]) - sub_t[1];
+    PackedVec2 fj = load(a.f[j]);
+    fj = (fj + pack(add_x[0], add_y[0])) + pack(add_x[1], add_y[1]);
+    store(a.f[j], fj);
+    a.torque[j] = (a.torque[j] + add_t[0]) + add_t[1];
+    if constexpr (Friction) {
+        // The springs in point order: the low end's first, then the high end's, which takes
+        // the first slot when the low end does not penetrate (a slot past the count is unread).
+        // Body points: to_body, rotated by the grain's inverse rotation.
+        const double cs = gi.cos, sn = -gi.sin;
+        const Lanes bx = cs * rix + -(sn * riy), by = cs * riy + sn * rix;
+        PolygonPairHistory::set_inline(rec, 0, e.id[0], xi[0], Vec2{bx[0], by[0]});
+        PolygonPairHistory::set_inline(rec, lo_in ? 1 : 0, e.id[1], xi[1], Vec2{bx[1], by[1]});
         PolygonPairHistory::set_inline_count(rec, count);
         tally.springs += static_cast<std::size_t>(count);
     }
-    store(a.f[j], fj);
-    a.torque[j] = tj;
+    // An end that does not penetrate has h <= 0 (or NaN): it raises neither the maximum nor
+    // the deep count.
+    const double hmax = std::max(std::max(0.0, e.h[0]), e.h[1]);
     tally.overlap = std::max(tally.overlap, hmax / rmin);
-    tally.deep += deep;
+    tally.deep += (e.h[0] > deep_h ? 1 : 0) + (e.h[1] > deep_h ? 1 : 0);
+    if constexpr (Record) {
+        const ContactType type = count == 2 ? ContactType::edge_edge : ContactType::corner_edge;
+        for (int k = 0; k < 2; ++k)
+            if (penetrates[k])
+                sim_.contacts.points.push_back(ContactPoint{
+                    i, j, e.id[k], Vec2{e.x[k], e.y[k]}, Vec2{e.nx[k], e.ny[k]}, e.h[k], fn[k],
+                    ft[k], type, static_cast<std::uint8_t>(count), sliding[k] != 0});
+    }
     return true;
 }
 
@@ -573,89 +607,75 @@ PolygonShadowPair::deep_pair_points(PairArrays a, const ShadowPoint* pts, int co
 
 template <bool Friction, bool Record>
 [[gnu::always_inline]] inline void
-PolygonShadowPair::row_kernel(const PairArrays& a, const RowContext& c, int i, double spring_dt,
-                              ShadowPoint* pts, RowTally& row) {
+PolygonShadowPair::pair_kernel(const PairArrays& a, const RowContext& c, int i, int p,
+                               double spring_dt, ShadowPoint* pts, RowTally& row) {
     // Grain i's padded block, which is all the register path reads of it (none for a polygon of
-    // more than soa_width vertices: general_pair then sees its view).
-    const int ni = c.grains[i].vertices;
-    const double* const bi = ni <= soa_width ? c.soa[i].value : nullptr;
-    const bool fast = c.certify && bi != nullptr;
-    // Grain i's values once for its row; its force and torque summed in registers, in the
-    // order of the pairs, so the sums are those of one update per point.
+    // more than soa_width vertices: general_pair then sees its view). Read per pair, not per
+    // row: a loop over rows would end each row on a branch as random as the row's length.
     const PairGrain& own = c.grains[i];
-    RowGrain gi{load(own.x), load(own.v), load(a.f[i]), own.omega, a.torque[i],
-                a.cos[i],    a.sin[i],    own.bound,    i};
-    const int last = c.first[i + 1];
-    for (int p = c.first[i]; p < last; ++p) {
-        const int j = c.partner[p];
-        // Partners are scattered in memory and the narrow phase stalls on the first read of j's
-        // block: ask for the block of the pair after next now (a hint only), across rows (a row
-        // has ~3 pairs: within the row, its first two would never be asked for).
-        if (p + 2 < c.pair_count) {
-            const int j2 = c.partner[p + 2];
-            for (int line = 0; line < static_cast<int>(sizeof(SoaBlock)) / 64; ++line)
-                __builtin_prefetch(reinterpret_cast<const char*>(&c.soa[j2]) + 64 * line);
-            __builtin_prefetch(&c.grains[j2]);
-        }
-        const std::size_t slot = static_cast<std::size_t>(p);
-        const double reach = gi.bound + c.grains[j].bound + c.alert;
-        const PackedVec2 d = load(c.grains[j].x) - gi.x;
-        if (dot(d, d) >= reach * reach) {
-            // The motion clocks bound separations of pairs within reach only.
-            c.certificates[slot].drop();
-            // A pair that returns without writing springs loses last step's (in place).
-            if constexpr (Friction) PolygonPairHistory::clear_springs(c.records[slot]);
-            continue;
-        }
-        const int nj = c.grains[j].vertices;
-        if (fast && nj <= soa_width) {
-            const double* const bj = c.soa[j].value;
-            PolygonPairHistory::Record& rec = c.records[slot];
-            if (still_separated(bi, ni, bj, nj, rec.shadow, c.alert)) {
-                // No point: the pair's springs die, as general_pair's would.
-                if constexpr (Friction) PolygonPairHistory::clear_springs(rec);
-                continue;
-            }
-            // A pair certified through (nearly every contacting pair of a dense packing): its
-            // points and their law in registers, with no search.
-            const auto law = [&](const ContactEnd& lo, const ContactEnd& hi)
-                __attribute__((always_inline)) {
-                return certified_pair_points<Friction, Record>(a, c, gi, lo, hi, j, slot, spring_dt,
-                                                               row);
-            };
-            if (certified_contact(bi, ni, bj, nj, rec.shadow, c.certificates[slot], c.alert, c.mode,
-                                  law)) {
-                ++row.register_path;
-                continue;
-            }
-        }
-        // Else, or when its springs need matching, the general path, which finds state and
-        // record untouched, and reads and writes i's force in memory.
-        store(a.f[i], gi.f);
-        a.torque[i] = gi.torque;
-        const PairTally t = general_pair<Friction, Record>(a, i, j, slot, spring_dt, pts);
-        gi.f = load(a.f[i]);
-        gi.torque = a.torque[i];
-        row.overlap = std::max(row.overlap, t.overlap);
-        row.deep += t.deep;
-        row.switches += t.switched ? 1 : 0;
+    const int ni = own.vertices;
+    const double* const bi = ni <= soa_width ? c.soa[i].value : nullptr;
+    const PairOwner gi{load(own.x), load(own.v), own.omega, a.cos[i], a.sin[i], own.bound, i};
+    const int j = c.partner[p];
+    // Partners are scattered in memory and the narrow phase stalls on the first read of j's
+    // block: ask for the block of the pair after next now (a hint only).
+    if (p + 2 < c.pair_count) {
+        const int j2 = c.partner[p + 2];
+        for (int line = 0; line < static_cast<int>(sizeof(SoaBlock)) / 64; ++line)
+            __builtin_prefetch(reinterpret_cast<const char*>(&c.soa[j2]) + 64 * line);
+        __builtin_prefetch(&c.grains[j2]);
     }
-    store(a.f[i], gi.f);
-    a.torque[i] = gi.torque;
+    const std::size_t slot = static_cast<std::size_t>(p);
+    const double reach = gi.bound + c.grains[j].bound + c.alert;
+    const PackedVec2 d = load(c.grains[j].x) - gi.x;
+    if (dot(d, d) >= reach * reach) {
+        // The motion clocks bound separations of pairs within reach only.
+        c.certificates[slot].drop();
+        // A pair that returns without writing springs loses last step's (in place).
+        if constexpr (Friction) PolygonPairHistory::clear_springs(c.records[slot]);
+        return;
+    }
+    const int nj = c.grains[j].vertices;
+    if (c.certify && bi != nullptr && nj <= soa_width) {
+        const double* const bj = c.soa[j].value;
+        PolygonPairHistory::Record& rec = c.records[slot];
+        if (still_separated(bi, ni, bj, nj, rec.shadow, c.alert)) {
+            // No point: the pair's springs die, as general_pair's would.
+            if constexpr (Friction) PolygonPairHistory::clear_springs(rec);
+            return;
+        }
+        // A pair certified through (nearly every contacting pair of a dense packing): its
+        // points and their law in registers, with no search.
+        const auto law = [&](const ContactEnds& ends) __attribute__((always_inline)) {
+            return certified_pair_points<Friction, Record>(a, c, gi, ends, j, slot, spring_dt, row);
+        };
+        if (certified_contact(bi, ni, bj, nj, rec.shadow, c.certificates[slot], c.alert, c.mode,
+                              law)) {
+            ++row.register_path;
+            return;
+        }
+    }
+    // Else, or when its springs need matching, the general path, which finds state and record
+    // untouched.
+    const PairTally t = general_pair<Friction, Record>(a, i, j, slot, spring_dt, pts);
+    row.overlap = std::max(row.overlap, t.overlap);
+    row.deep += t.deep;
+    row.switches += t.switched ? 1 : 0;
 }
 
 template <bool Friction, bool Record>
 [[gnu::noinline]] PolygonShadowPair::RowTally
-PolygonShadowPair::rows(const PairArrays& arrays, const RowContext& context, int n,
-                        double spring_dt, ShadowPoint* pts) {
+PolygonShadowPair::rows(const PairArrays& arrays, const RowContext& context, double spring_dt,
+                        ShadowPoint* pts) {
     // Copied into locals once for all the rows (see RowContext): then in registers, or in stack
     // slots the row kernel reloads, instead of reloaded from the style after every store.
     const RowContext c = context;
     const PairArrays a = arrays;
     RowTally tally;
-    for (int i = 0; i < n; ++i)
-        if (c.first[i] != c.first[i + 1])
-            row_kernel<Friction, Record>(a, c, i, spring_dt, pts, tally);
+    // Pair by pair in list order (rows in order, each row's pairs in order): the sums on every
+    // grain are those of the loop over rows.
+    for (int p = 0; p < c.pair_count; ++p)
+        pair_kernel<Friction, Record>(a, c, c.row[p], p, spring_dt, pts, tally);
     // A copy: `tally` itself stays a local (in registers) instead of being the return slot,
     // which is memory the compiler would update at every pair.
     const RowTally out = tally;
@@ -704,12 +724,18 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                        g.torque.data(), bound_.data(), cos_.data(),    sin_.data()};
     ShadowPoint pts[4]; // general_pair's (once: its default values cost a memset)
     const NeighborList& nl = sim_.neighbors;
+    if (pair_row_builds_ != nl.builds || pair_row_.size() != nl.pair_count()) {
+        pair_row_.resize(nl.pair_count());
+        for (int i = 0; i < n; ++i)
+            std::fill(pair_row_.begin() + nl.first[i], pair_row_.begin() + nl.first[i + 1], i);
+        pair_row_builds_ = nl.builds;
+    }
     const RowContext context{history_.data(),
                              certificates_.data(),
                              pair_damping_.data(),
                              soa_.data(),
                              pair_grain_.data(),
-                             nl.first.data(),
+                             pair_row_.data(),
                              nl.partner.data(),
                              static_cast<int>(nl.pair_count()),
                              coeff_.grain,
@@ -718,7 +744,7 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                              certify_,
                              mode_,
                              alert_};
-    const RowTally t = rows<Friction, Record>(a, context, n, spring_dt, pts);
+    const RowTally t = rows<Friction, Record>(a, context, spring_dt, pts);
     max_overlap_ = std::max(max_overlap_, t.overlap);
     deep_contacts_ += t.deep;
     reference_switches_ += t.switches;

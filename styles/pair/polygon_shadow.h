@@ -118,11 +118,11 @@ private:
         int deep = 0;
         bool switched = false; ///< the reference edge changed
     };
-    /// Grain i as the pairs of its row read it, once per row: its force and torque are summed
-    /// here (in registers) and written back at the row's end.
-    struct RowGrain {
-        PackedVec2 x, v, f;
-        double omega, torque, cos, sin, bound;
+    /// Grain i of a pair as the pair kernel reads it (its force and torque stay in memory, read
+    /// and written by each pair in list order).
+    struct PairOwner {
+        PackedVec2 x, v;
+        double omega, cos, sin, bound;
         int index;
     };
     /// Per grain, the padded structure of arrays of the narrow phase (PolygonView::soa), written
@@ -154,7 +154,7 @@ private:
         const double* damping;
         const SoaBlock* soa;
         const PairGrain* grains;
-        const int* first;
+        const int* row; ///< per neighbour pair, its grain i (the list's row)
         const int* partner;
         int pair_count;
         ContactLaw law;
@@ -165,17 +165,17 @@ private:
         double alert;
     };
     template <bool Friction, bool Record> void compute_grains(double spring_dt);
-    /// The pairs of grain i's row: the reach test, the still-separated test and the path of a
+    /// Neighbour pair p of grain i: the reach test, the still-separated test and the path of a
     /// pair certified through (certified_contact, certified_pair_points) in registers,
     /// general_pair for the others; adds to tally. a, c and tally are the caller's locals (rows
     /// copies the style's arrays once).
     template <bool Friction, bool Record>
-    [[gnu::always_inline]] void row_kernel(const PairArrays& a, const RowContext& c, int i,
-                                           double spring_dt, ShadowPoint* pts, RowTally& tally);
-    /// Every row, 0 to n - 1: the pair loop's out-of-line function (its registers are its own),
-    /// with the row kernel inlined.
+    [[gnu::always_inline]] void pair_kernel(const PairArrays& a, const RowContext& c, int i, int p,
+                                            double spring_dt, ShadowPoint* pts, RowTally& tally);
+    /// Every neighbour pair in list order: the pair loop's out-of-line function (its registers
+    /// are its own), with the pair kernel inlined.
     template <bool Friction, bool Record>
-    RowTally rows(const PairArrays& a, const RowContext& context, int n, double spring_dt,
+    RowTally rows(const PairArrays& a, const RowContext& context, double spring_dt,
                   ShadowPoint* pts);
     /// Pair (i, j) in slot `slot` by the full narrow phase (collide) and pair_points: every pair
     /// that is not certified through, or whose springs need matching.
@@ -190,9 +190,9 @@ private:
     /// springs of the pair are its points' in order (match_in_order's common answer). False,
     /// with nothing written, when they are not: the general path then runs for the pair.
     template <bool Friction, bool Record>
-    bool certified_pair_points(const PairArrays& a, const RowContext& c, RowGrain& gi,
-                               const ContactEnd& lo, const ContactEnd& hi, int j, std::size_t p,
-                               double spring_dt, RowTally& tally);
+    bool certified_pair_points(const PairArrays& a, const RowContext& c, const PairOwner& gi,
+                               const ContactEnds& ends, int j, std::size_t p, double spring_dt,
+                               RowTally& tally);
     template <bool Friction, bool Record>
     PairTally deep_pair_points(PairArrays a, const ShadowPoint* pts, int count, int i, int j,
                                std::size_t p, double gn, double spring_dt);
@@ -238,6 +238,8 @@ private:
     std::vector<double> shortest_edge_;   ///< per shape, at unit size
     std::vector<SoaBlock> soa_;
     std::vector<PairGrain> pair_grain_; ///< per grain, written by the refresh
+    std::vector<int> pair_row_;         ///< per neighbour pair, its row (grain i)
+    long long pair_row_builds_ = -1;    ///< the list's build pair_row_ is of
     // Motion clock per grain (set_soa_clock) and the state it was last advanced from.
     std::vector<double> clock_, turn_;
     std::vector<Vec2> clock_x_;

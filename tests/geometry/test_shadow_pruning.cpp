@@ -331,9 +331,9 @@ ClockedWalk walk_with_clocks(std::uint64_t seed, int walks, bool honest_clock) {
             ContactEnd lo{}, hi{};
             const bool through =
                 certified_contact(a.soa.data(), na, b.soa.data(), nb, clocked_state, certificate,
-                                  alert, mode, [&](const ContactEnd& l, const ContactEnd& h) {
-                                      lo = l;
-                                      hi = h;
+                                  alert, mode, [&](const ContactEnds& ends) {
+                                      lo = ends.end(0);
+                                      hi = ends.end(1);
                                       return true;
                                   });
             const ShadowState before = clocked_state;

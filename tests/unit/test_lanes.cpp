@@ -1,0 +1,96 @@
+// Lanes (two doubles in one vector) and pick (a conditional move): the polygon pair kernel
+// computes both ends of a contact segment in two lanes and chooses with masks and moves instead
+// of branches, and its forces must be the scalar path's bit for bit. Each lane operation is
+// compared with the scalar operation by its bits, on random operands of many magnitudes, both
+// signs, signed zeros and NaN.
+#include "core/Lanes.h"
+#include "core/Select.h"
+
+#include "support/Bits.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+using namespace granula;
+using granula::test::bits;
+
+namespace {
+
+double draw(std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> mantissa(1.0, 2.0), exponent(-40.0, 40.0);
+    std::uniform_int_distribution<int> pick_kind(0, 29);
+    const int kind = pick_kind(rng);
+    const double sign = kind % 2 == 0 ? 1.0 : -1.0;
+    if (kind < 2) return sign * 0.0;
+    if (kind == 2) return std::nan("");
+    return sign * mantissa(rng) * std::ldexp(1.0, static_cast<int>(exponent(rng)));
+}
+
+} // namespace
+
+TEST(Lanes, ArithmeticIsTheScalarOperationLaneByLane) {
+    std::mt19937_64 rng(20261220);
+    for (int trial = 0; trial < 20000; ++trial) {
+        const double a0 = draw(rng), a1 = draw(rng), b0 = draw(rng), b1 = draw(rng);
+        const double s = draw(rng);
+        const Lanes a = lanes(a0, a1), b = lanes(b0, b1);
+        const Lanes sum = a + b, difference = a - b, product = a * b, scaled = s * a;
+        const Lanes quotient = a / s, negated = -a;
+        ASSERT_EQ(bits(sum[0]), bits(a0 + b0)) << trial;
+        ASSERT_EQ(bits(sum[1]), bits(a1 + b1)) << trial;
+        ASSERT_EQ(bits(difference[1]), bits(a1 - b1)) << trial;
+        ASSERT_EQ(bits(product[0]), bits(a0 * b0)) << trial;
+        ASSERT_EQ(bits(scaled[1]), bits(s * a1)) << trial;
+        ASSERT_EQ(bits(quotient[0]), bits(a0 / s)) << trial;
+        ASSERT_EQ(bits(negated[1]), bits(-a1)) << trial;
+        ASSERT_EQ(bits(abs(a)[0]), bits(std::abs(a0))) << trial;
+        const LaneMask less = a<b, greater = a> b;
+        ASSERT_EQ(less[0] != 0, a0 < b0) << trial;
+        ASSERT_EQ(greater[1] != 0, a1 > b1) << trial;
+    }
+}
+
+TEST(Lanes, MasksChooseOneOperandAndLeaveSumsUnchanged) {
+    std::mt19937_64 rng(7);
+    for (int trial = 0; trial < 20000; ++trial) {
+        const double a0 = draw(rng), a1 = draw(rng), b0 = draw(rng), b1 = draw(rng);
+        const double x = draw(rng);
+        const Lanes a = lanes(a0, a1), b = lanes(b0, b1);
+        for (const bool c0 : {true, false})
+            for (const bool c1 : {true, false}) {
+                const LaneMask m = lanes(c0 ? 1.0 : 0.0, c1 ? 1.0 : 0.0) != 0.0;
+                const Lanes chosen = select(m, a, b), flipped = negate_where(m, a);
+                ASSERT_EQ(bits(chosen[0]), bits(c0 ? a0 : b0)) << trial;
+                ASSERT_EQ(bits(chosen[1]), bits(c1 ? a1 : b1)) << trial;
+                ASSERT_EQ(bits(flipped[0]), bits(c0 ? -a0 : a0)) << trial;
+                ASSERT_EQ(bits(flipped[1]), bits(c1 ? -a1 : a1)) << trial;
+                // A lane left out of a running sum must change no bit of it, signed zeros of
+                // the sum included; a lane kept adds or subtracts exactly itself.
+                const Lanes sub = keep_or_plus_zero(m, a), add = keep_or_minus_zero(m, a);
+                for (const double y : {x, 0.0, -0.0}) {
+                    ASSERT_EQ(bits(y - sub[0]), bits(c0 ? y - a0 : y)) << trial;
+                    ASSERT_EQ(bits(y + add[1]), bits(c1 ? y + a1 : y)) << trial;
+                }
+            }
+    }
+}
+
+TEST(Select, PickIsTheConditionalForIntegersAndPointers) {
+    const double block[4] = {1.0, 2.0, 3.0, 4.0};
+    for (const bool c : {true, false}) {
+        EXPECT_EQ(pick(c, 7, -3), c ? 7 : -3);
+        EXPECT_EQ(pick(c, std::uint32_t{0xffff0001u}, std::uint32_t{2}), c ? 0xffff0001u : 2u);
+        EXPECT_EQ(pick(c, std::int64_t{-5}, std::int64_t{1} << 40), c ? -5 : std::int64_t{1} << 40);
+        EXPECT_EQ(pick(c, block + 1, block + 3), c ? block + 1 : block + 3);
+    }
+    // The condition as a computed value (not a constant the compiler folds).
+    std::mt19937 rng(3);
+    for (int trial = 0; trial < 1000; ++trial) {
+        const int a = static_cast<int>(rng()), b = static_cast<int>(rng());
+        const bool c = (rng() & 1u) != 0;
+        ASSERT_EQ(pick(c, a, b), c ? a : b);
+    }
+}
