@@ -121,6 +121,7 @@ void write_shadow_state(BinaryWriter& w, int tag_i, int tag_j, const ShadowState
 } // namespace
 
 PolygonShadowPair::PolygonShadowPair(Simulation& sim, const Args& args) : Pair(sim) {
+    wide_kernel_ = wide_kernel_available();
     if (!args.empty())
         throw InputError("Illegal pair_style polygon/shadow command: unexpected '" + args[0] + "'");
 }
@@ -664,11 +665,11 @@ PolygonShadowPair::pair_kernel(const PairArrays& a, const RowContext& c, int i, 
 }
 
 template <bool Friction, bool Record>
-[[gnu::noinline]] PolygonShadowPair::RowTally
-PolygonShadowPair::rows(const PairArrays& arrays, const RowContext& context, double spring_dt,
-                        ShadowPoint* pts) {
-    // Copied into locals once for all the rows (see RowContext): then in registers, or in stack
-    // slots the row kernel reloads, instead of reloaded from the style after every store.
+[[gnu::always_inline]] inline PolygonShadowPair::RowTally
+PolygonShadowPair::all_pairs(const PairArrays& arrays, const RowContext& context, double spring_dt,
+                             ShadowPoint* pts) {
+    // Copied into locals once for all the pairs (see RowContext): then in registers, or in stack
+    // slots the pair kernel reloads, instead of reloaded from the style after every store.
     const RowContext c = context;
     const PairArrays a = arrays;
     RowTally tally;
@@ -681,6 +682,26 @@ PolygonShadowPair::rows(const PairArrays& arrays, const RowContext& context, dou
     const RowTally out = tally;
     return out;
 }
+
+template <bool Friction, bool Record>
+[[gnu::noinline]] PolygonShadowPair::RowTally
+PolygonShadowPair::rows(const PairArrays& arrays, const RowContext& context, double spring_dt,
+                        ShadowPoint* pts) {
+    return all_pairs<Friction, Record>(arrays, context, spring_dt, pts);
+}
+
+#if defined(__x86_64__)
+// The same loop compiled for AVX2 (VEX encoding: three-operand instructions, so fewer register
+// copies in a kernel short of registers). No FMA: every operation stays the separate IEEE
+// multiply and add the baseline build does, so the forces are the same bit for bit
+// (tests/pair/test_polygon_certificate.cpp compares the two).
+template <bool Friction, bool Record>
+[[gnu::noinline, gnu::target("avx2")]] PolygonShadowPair::RowTally
+PolygonShadowPair::rows_avx2(const PairArrays& arrays, const RowContext& context, double spring_dt,
+                             ShadowPoint* pts) {
+    return all_pairs<Friction, Record>(arrays, context, spring_dt, pts);
+}
+#endif
 
 template <bool Friction, bool Record>
 [[gnu::noinline]] PolygonShadowPair::PairTally
@@ -744,7 +765,12 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                              certify_,
                              mode_,
                              alert_};
+#if defined(__x86_64__)
+    const RowTally t = wide_kernel_ ? rows_avx2<Friction, Record>(a, context, spring_dt, pts)
+                                    : rows<Friction, Record>(a, context, spring_dt, pts);
+#else
     const RowTally t = rows<Friction, Record>(a, context, spring_dt, pts);
+#endif
     max_overlap_ = std::max(max_overlap_, t.overlap);
     deep_contacts_ += t.deep;
     reference_switches_ += t.switches;

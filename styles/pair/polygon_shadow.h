@@ -95,10 +95,24 @@ public:
     /// Off: the full search at every step (no motion clocks). The answers are the same bit for
     /// bit either way; this exists to check that they are.
     void use_certificates(bool on) { certify_ = on; }
-    long long deep_contacts() const { return deep_contacts_; } ///< fallback or h > 0.05 R
+    /// Off: the pair loop's baseline (SSE2) build even on a CPU with AVX2. The same forces bit
+    /// for bit either way; this exists to check that they are.
+    void use_wide_kernel(bool on) { wide_kernel_ = on && wide_kernel_available(); }
+    static bool wide_kernel_available() {
+#if defined(__x86_64__)
+        return __builtin_cpu_supports("avx2");
+#else
+        return false;
+#endif
+    }
+    long long deep_contacts() const {
+        return deep_contacts_;
+    } ///< fallback or h > 0.05 R
     /// Contacting pairs the last compute took through the register path (certified through:
     /// certified_contact and certified_pair_points, no search); the others ran collide().
-    std::size_t register_path_pairs() const { return register_path_pairs_; }
+    std::size_t register_path_pairs() const {
+        return register_path_pairs_;
+    }
 
 private:
     /// What the pair loop reads and writes per grain, as raw pointers (see compute_grains).
@@ -177,6 +191,15 @@ private:
     template <bool Friction, bool Record>
     RowTally rows(const PairArrays& a, const RowContext& context, double spring_dt,
                   ShadowPoint* pts);
+    /// rows compiled for AVX2 (the same operations, so the same forces), chosen when the CPU
+    /// has it.
+    template <bool Friction, bool Record>
+    RowTally rows_avx2(const PairArrays& a, const RowContext& context, double spring_dt,
+                       ShadowPoint* pts);
+    /// The loop of rows and rows_avx2.
+    template <bool Friction, bool Record>
+    [[gnu::always_inline]] RowTally all_pairs(const PairArrays& a, const RowContext& context,
+                                              double spring_dt, ShadowPoint* pts);
     /// Pair (i, j) in slot `slot` by the full narrow phase (collide) and pair_points: every pair
     /// that is not certified through, or whose springs need matching.
     template <bool Friction, bool Record>
@@ -246,6 +269,7 @@ private:
     std::vector<double> clock_theta_, clock_size_;
     double clock_rmax_ = 0.0;
     bool certify_ = true;
+    bool wide_kernel_ = false; ///< rows_avx2 (set by the constructor when the CPU has AVX2)
     std::vector<ShadowCertificate> certificates_; ///< per neighbour pair (collide's)
     WallCandidates wall_candidates_;              ///< grains near each wall, chosen at rebuilds
 

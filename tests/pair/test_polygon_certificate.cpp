@@ -21,7 +21,7 @@ using namespace granula;
 namespace {
 
 struct Pile : test::Scene {
-    explicit Pile(bool certify) {
+    explicit Pile(bool certify, bool wide = true) {
         pair_style("polygon/shadow");
         pair("kn 1e5 mu 0.5 damping 0.3");
         box(-6, 6, 0, 40);
@@ -37,6 +37,7 @@ struct Pile : test::Scene {
         gravity(1.0, 0.0, -1.0);
         dt(2e-4);
         poly().use_certificates(certify);
+        poly().use_wide_kernel(wide);
     }
     PolygonShadowPair& poly() { return dynamic_cast<PolygonShadowPair&>(*sim.pair); }
 };
@@ -85,4 +86,22 @@ TEST(PolygonShadowCertificate, TrajectoryIsTheFullSearchOneBitForBit) {
     RecordProperty("certified_pairs", static_cast<int>(most_certified));
     RecordProperty("points_then", static_cast<int>(contacts_then));
     RecordProperty("reference_certified_pairs", static_cast<int>(most_reference));
+}
+
+TEST(PolygonShadowCertificate, AVX2PairLoopIsTheBaselineOneBitForBit) {
+    // The pair loop compiled twice (rows, rows_avx2): the AVX2 build must not contract or reorder
+    // any operation, so both follow the same trajectory through impacts, sliding and rebuilds.
+    if (!PolygonShadowPair::wide_kernel_available()) GTEST_SKIP() << "no AVX2 on this CPU";
+    Pile wide(true, true), baseline(true, false);
+    wide.setup();
+    baseline.setup();
+    std::size_t most_register_path = 0; // the kernels did run the register path
+    for (int block = 0; block < 40; ++block) {
+        wide.step(500);
+        baseline.step(500);
+        most_register_path = std::max(most_register_path, wide.poly().register_path_pairs());
+    }
+    expect_same_trajectory(wide.sim.grains, baseline.sim.grains);
+    EXPECT_GT(wide.sim.neighbors.builds, 5);
+    EXPECT_GT(most_register_path, 20u);
 }

@@ -32,15 +32,19 @@ def pc():
 
 
 # The marker: the first prefetch (the loop's prefetch of the partner) in the code of the function
-# that runs the rows' pairs where the build has one (rows; row in builds before 18a1fb3), else in
-# the loop's own code after its entry, where the breakpoint stopped.
+# that runs the pairs where the build has one: rows_avx2 (the kernel an AVX2 CPU runs, builds
+# from df6ef62 on), rows, or row (builds before 18a1fb3); else in the loop's own code after its
+# entry, where the breakpoint stopped.
 start = pc()
 listing = gdb.execute("info functions PolygonShadowPair::row", to_string=True)
-names = ("PolygonShadowPair::rows<true, false>(", "PolygonShadowPair::row<true, false>(")
-found = [l.split()[0] for l in listing.splitlines()
-         if l.strip().startswith("0x") and any(name in l for name in names)]
-if found:
-    start = int(found[0], 16)
+names = ("PolygonShadowPair::rows_avx2<true, false>(", "PolygonShadowPair::rows<true, false>(",
+         "PolygonShadowPair::row<true, false>(")
+for name in names:
+    found = [l.split()[0] for l in listing.splitlines()
+             if l.strip().startswith("0x") and name in l]
+    if found:
+        start = int(found[0], 16)
+        break
 marker = None
 for ins in arch.disassemble(start, start + 65536, 20000):
     if ins["asm"].startswith("prefetch"):
