@@ -41,9 +41,10 @@
 // Refresh: one pass over the grains writes each one's padded block and advances its clock; a
 // hexagon's block comes from its shape's body-frame block (ShapeBlock) with SSE2, two edges per
 // instruction, the same operations as the scalar rotation, and its PairGrain record.
-// Pair loop: a row kernel per grain i (row): i read once, its force and torque summed in
-// registers; a pair still separated along its cached axis costs one edge; a pair certified
-// through takes the register path (CertifiedShadow.h: its ends and their law in registers, no
+// Pair loop: one pass over the neighbour pairs in list order (rows; rows_avx2, the same loop
+// compiled for AVX2, when the CPU has it); a pair still separated along its cached axis costs
+// one edge; a pair certified through takes the register path (CertifiedShadow.h: both ends and
+// their law in the two lanes of one vector, with no branch on which of them penetrates, and no
 // search); the others the general path (general_pair: collide() and pair_points), out of line.
 // The same forces bit for bit either way.
 #include "api/Style.h"
