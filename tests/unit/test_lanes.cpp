@@ -29,36 +29,53 @@ double draw(std::mt19937_64& rng) {
     return sign * mantissa(rng) * std::ldexp(1.0, static_cast<int>(exponent(rng)));
 }
 
+/// Two random operands and the vector of them.
+struct Operands {
+    double lane0, lane1;
+    Lanes both;
+};
+Operands draw_lanes(std::mt19937_64& rng) {
+    const double lane0 = draw(rng), lane1 = draw(rng);
+    return {lane0, lane1, lanes(lane0, lane1)};
+}
+
+/// Both lanes of r carry the bits of the scalar results r0 and r1.
+::testing::AssertionResult same_bits(Lanes r, double r0, double r1) {
+    if (bits(r[0]) == bits(r0) && bits(r[1]) == bits(r1)) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure()
+           << "(" << r[0] << ", " << r[1] << ") vs (" << r0 << ", " << r1 << ")";
+}
+
 } // namespace
 
 TEST(Lanes, ArithmeticIsTheScalarOperationLaneByLane) {
     std::mt19937_64 rng(20261220);
     for (int trial = 0; trial < 20000; ++trial) {
-        const double a0 = draw(rng), a1 = draw(rng), b0 = draw(rng), b1 = draw(rng);
+        const Operands a = draw_lanes(rng), b = draw_lanes(rng);
         const double s = draw(rng);
-        const Lanes a = lanes(a0, a1), b = lanes(b0, b1);
-        const Lanes sum = a + b, difference = a - b, product = a * b, scaled = s * a;
-        const Lanes quotient = a / s, negated = -a;
-        ASSERT_EQ(bits(sum[0]), bits(a0 + b0)) << trial;
-        ASSERT_EQ(bits(sum[1]), bits(a1 + b1)) << trial;
-        ASSERT_EQ(bits(difference[1]), bits(a1 - b1)) << trial;
-        ASSERT_EQ(bits(product[0]), bits(a0 * b0)) << trial;
-        ASSERT_EQ(bits(scaled[1]), bits(s * a1)) << trial;
-        ASSERT_EQ(bits(quotient[0]), bits(a0 / s)) << trial;
-        ASSERT_EQ(bits(negated[1]), bits(-a1)) << trial;
-        ASSERT_EQ(bits(abs(a)[0]), bits(std::abs(a0))) << trial;
-        const LaneMask less = a<b, greater = a> b;
-        ASSERT_EQ(less[0] != 0, a0 < b0) << trial;
-        ASSERT_EQ(greater[1] != 0, a1 > b1) << trial;
+        ASSERT_TRUE(same_bits(a.both + b.both, a.lane0 + b.lane0, a.lane1 + b.lane1)) << trial;
+        ASSERT_TRUE(same_bits(a.both - b.both, a.lane0 - b.lane0, a.lane1 - b.lane1)) << trial;
+        ASSERT_TRUE(same_bits(a.both * b.both, a.lane0 * b.lane0, a.lane1 * b.lane1)) << trial;
+        ASSERT_TRUE(same_bits(s * a.both, s * a.lane0, s * a.lane1)) << trial;
+        ASSERT_TRUE(same_bits(a.both / s, a.lane0 / s, a.lane1 / s)) << trial;
+        ASSERT_TRUE(same_bits(-a.both, -a.lane0, -a.lane1)) << trial;
+        ASSERT_TRUE(same_bits(abs(a.both), std::abs(a.lane0), std::abs(a.lane1))) << trial;
+        const LaneMask less = (a.both < b.both);
+        const LaneMask greater = (a.both > b.both);
+        ASSERT_EQ(less[0] != 0, a.lane0 < b.lane0) << trial;
+        ASSERT_EQ(less[1] != 0, a.lane1 < b.lane1) << trial;
+        ASSERT_EQ(greater[0] != 0, a.lane0 > b.lane0) << trial;
+        ASSERT_EQ(greater[1] != 0, a.lane1 > b.lane1) << trial;
     }
 }
 
 TEST(Lanes, MasksChooseOneOperandAndLeaveSumsUnchanged) {
     std::mt19937_64 rng(7);
     for (int trial = 0; trial < 20000; ++trial) {
-        const double a0 = draw(rng), a1 = draw(rng), b0 = draw(rng), b1 = draw(rng);
+        const Operands oa = draw_lanes(rng), ob = draw_lanes(rng);
+        const double a0 = oa.lane0, a1 = oa.lane1, b0 = ob.lane0, b1 = ob.lane1;
+        const Lanes a = oa.both, b = ob.both;
         const double x = draw(rng);
-        const Lanes a = lanes(a0, a1), b = lanes(b0, b1);
         for (const bool c0 : {true, false})
             for (const bool c1 : {true, false}) {
                 const LaneMask m = lanes(c0 ? 1.0 : 0.0, c1 ? 1.0 : 0.0) != 0.0;
@@ -70,10 +87,13 @@ TEST(Lanes, MasksChooseOneOperandAndLeaveSumsUnchanged) {
                 // A lane left out of a running sum must change no bit of it, signed zeros of
                 // the sum included; a lane kept adds or subtracts exactly itself.
                 const Lanes sub = keep_or_plus_zero(m, a), add = keep_or_minus_zero(m, a);
-                for (const double y : {x, 0.0, -0.0}) {
-                    ASSERT_EQ(bits(y - sub[0]), bits(c0 ? y - a0 : y)) << trial;
-                    ASSERT_EQ(bits(y + add[1]), bits(c1 ? y + a1 : y)) << trial;
-                }
+                for (const double y : {x, 0.0, -0.0})
+                    for (int k = 0; k < 2; ++k) {
+                        const bool kept = k == 0 ? c0 : c1;
+                        const double ak = k == 0 ? a0 : a1;
+                        ASSERT_EQ(bits(y - sub[k]), bits(kept ? y - ak : y)) << trial;
+                        ASSERT_EQ(bits(y + add[k]), bits(kept ? y + ak : y)) << trial;
+                    }
             }
     }
 }
