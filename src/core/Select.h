@@ -13,17 +13,14 @@ namespace granula {
 /// c ? a : b for integers, enums and pointers of 4 or 8 bytes, without a branch.
 template <class T> [[gnu::always_inline]] inline T pick(bool c, T a, T b) {
     static_assert(std::is_integral_v<T> || std::is_enum_v<T> || std::is_pointer_v<T>);
+    static_assert(sizeof(T) == 4 || sizeof(T) == 8);
 #if defined(__x86_64__)
     const unsigned flag = c;
-    if constexpr (sizeof(T) == 8) {
+    if constexpr (sizeof(T) == 8)
         asm("test %k1, %k1\n\tcmovnz %q2, %q0" : "+r"(b) : "r"(flag), "r"(a) : "cc");
-        return b;
-    } else if constexpr (sizeof(T) == 4) {
+    else
         asm("test %k1, %k1\n\tcmovnz %k2, %k0" : "+r"(b) : "r"(flag), "r"(a) : "cc");
-        return b;
-    } else {
-        return c ? a : b;
-    }
+    return b;
 #else
     return c ? a : b;
 #endif

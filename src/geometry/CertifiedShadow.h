@@ -180,7 +180,7 @@ certified_contact(const double* bi, int ni, const double* bj, int nj, const Shad
     }
     const LaneMask penetrates = o.h > 0.0;
     if (!(penetrates[0] | penetrates[1])) return false;
-    return use(static_cast<const ContactEnds&>(o));
+    return use(o);
 }
 
 } // namespace granula

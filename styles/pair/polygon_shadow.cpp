@@ -120,6 +120,14 @@ void write_shadow_state(BinaryWriter& w, int tag_i, int tag_j, const ShadowState
 
 } // namespace
 
+bool PolygonShadowPair::wide_kernel_available() {
+#if defined(__x86_64__)
+    return __builtin_cpu_supports("avx2");
+#else
+    return false;
+#endif
+}
+
 PolygonShadowPair::PolygonShadowPair(Simulation& sim, const Args& args) : Pair(sim) {
     wide_kernel_ = wide_kernel_available();
     if (!args.empty())
@@ -497,9 +505,9 @@ PolygonShadowPair::pair_points(const PairArrays& a, const ShadowPoint* pts, int 
 
 template <bool Friction, bool Record>
 [[gnu::always_inline]] inline bool
-PolygonShadowPair::certified_pair_points(const PairArrays& a, const RowContext& c,
+PolygonShadowPair::certified_pair_points(const PairArrays& a, const PairContext& c,
                                          const PairOwner& gi, const ContactEnds& e, int j,
-                                         std::size_t p, double spring_dt, RowTally& tally) {
+                                         std::size_t p, double spring_dt, LoopTally& tally) {
     PolygonPairHistory::Record& rec = c.records[p];
     const LaneMask penetrates = e.h > 0.0;
     const bool lo_in = penetrates[0] != 0, hi_in = penetrates[1] != 0;
@@ -608,8 +616,8 @@ PolygonShadowPair::deep_pair_points(PairArrays a, const ShadowPoint* pts, int co
 
 template <bool Friction, bool Record>
 [[gnu::always_inline]] inline void
-PolygonShadowPair::pair_kernel(const PairArrays& a, const RowContext& c, int i, int p,
-                               double spring_dt, ShadowPoint* pts, RowTally& row) {
+PolygonShadowPair::pair_kernel(const PairArrays& a, const PairContext& c, int i, int p,
+                               double spring_dt, ShadowPoint* pts, LoopTally& row) {
     // Grain i's padded block, which is all the register path reads of it (none for a polygon of
     // more than soa_width vertices: general_pair then sees its view). Read per pair, not per
     // row: a loop over rows would end each row on a branch as random as the row's length.
@@ -665,27 +673,27 @@ PolygonShadowPair::pair_kernel(const PairArrays& a, const RowContext& c, int i, 
 }
 
 template <bool Friction, bool Record>
-[[gnu::always_inline]] inline PolygonShadowPair::RowTally
-PolygonShadowPair::all_pairs(const PairArrays& arrays, const RowContext& context, double spring_dt,
+[[gnu::always_inline]] inline PolygonShadowPair::LoopTally
+PolygonShadowPair::all_pairs(const PairArrays& arrays, const PairContext& context, double spring_dt,
                              ShadowPoint* pts) {
-    // Copied into locals once for all the pairs (see RowContext): then in registers, or in stack
+    // Copied into locals once for all the pairs (see PairContext): then in registers, or in stack
     // slots the pair kernel reloads, instead of reloaded from the style after every store.
-    const RowContext c = context;
+    const PairContext c = context;
     const PairArrays a = arrays;
-    RowTally tally;
+    LoopTally tally;
     // Pair by pair in list order (rows in order, each row's pairs in order): the sums on every
     // grain are those of the loop over rows.
     for (int p = 0; p < c.pair_count; ++p)
         pair_kernel<Friction, Record>(a, c, c.row[p], p, spring_dt, pts, tally);
     // A copy: `tally` itself stays a local (in registers) instead of being the return slot,
     // which is memory the compiler would update at every pair.
-    const RowTally out = tally;
+    const LoopTally out = tally;
     return out;
 }
 
 template <bool Friction, bool Record>
-[[gnu::noinline]] PolygonShadowPair::RowTally
-PolygonShadowPair::rows(const PairArrays& arrays, const RowContext& context, double spring_dt,
+[[gnu::noinline]] PolygonShadowPair::LoopTally
+PolygonShadowPair::rows(const PairArrays& arrays, const PairContext& context, double spring_dt,
                         ShadowPoint* pts) {
     return all_pairs<Friction, Record>(arrays, context, spring_dt, pts);
 }
@@ -696,8 +704,8 @@ PolygonShadowPair::rows(const PairArrays& arrays, const RowContext& context, dou
 // multiply and add the baseline build does, so the forces are the same bit for bit
 // (tests/pair/test_polygon_certificate.cpp compares the two).
 template <bool Friction, bool Record>
-[[gnu::noinline, gnu::target("avx2")]] PolygonShadowPair::RowTally
-PolygonShadowPair::rows_avx2(const PairArrays& arrays, const RowContext& context, double spring_dt,
+[[gnu::noinline, gnu::target("avx2")]] PolygonShadowPair::LoopTally
+PolygonShadowPair::rows_avx2(const PairArrays& arrays, const PairContext& context, double spring_dt,
                              ShadowPoint* pts) {
     return all_pairs<Friction, Record>(arrays, context, spring_dt, pts);
 }
@@ -751,25 +759,25 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
             std::fill(pair_row_.begin() + nl.first[i], pair_row_.begin() + nl.first[i + 1], i);
         pair_row_builds_ = nl.builds;
     }
-    const RowContext context{history_.data(),
-                             certificates_.data(),
-                             pair_damping_.data(),
-                             soa_.data(),
-                             pair_grain_.data(),
-                             pair_row_.data(),
-                             nl.partner.data(),
-                             static_cast<int>(nl.pair_count()),
-                             coeff_.grain,
-                             g.mu.data(),
-                             mu_override_,
-                             certify_,
-                             mode_,
-                             alert_};
+    const PairContext context{history_.data(),
+                              certificates_.data(),
+                              pair_damping_.data(),
+                              soa_.data(),
+                              pair_grain_.data(),
+                              pair_row_.data(),
+                              nl.partner.data(),
+                              static_cast<int>(nl.pair_count()),
+                              coeff_.grain,
+                              g.mu.data(),
+                              mu_override_,
+                              certify_,
+                              mode_,
+                              alert_};
 #if defined(__x86_64__)
-    const RowTally t = wide_kernel_ ? rows_avx2<Friction, Record>(a, context, spring_dt, pts)
-                                    : rows<Friction, Record>(a, context, spring_dt, pts);
+    const LoopTally t = wide_kernel_ ? rows_avx2<Friction, Record>(a, context, spring_dt, pts)
+                                     : rows<Friction, Record>(a, context, spring_dt, pts);
 #else
-    const RowTally t = rows<Friction, Record>(a, context, spring_dt, pts);
+    const LoopTally t = rows<Friction, Record>(a, context, spring_dt, pts);
 #endif
     max_overlap_ = std::max(max_overlap_, t.overlap);
     deep_contacts_ += t.deep;

@@ -99,21 +99,12 @@ public:
     /// Off: the pair loop's baseline (SSE2) build even on a CPU with AVX2. The same forces bit
     /// for bit either way; this exists to check that they are.
     void use_wide_kernel(bool on) { wide_kernel_ = on && wide_kernel_available(); }
-    static bool wide_kernel_available() {
-#if defined(__x86_64__)
-        return __builtin_cpu_supports("avx2");
-#else
-        return false;
-#endif
-    }
-    long long deep_contacts() const {
-        return deep_contacts_;
-    } ///< fallback or h > 0.05 R
+    static bool wide_kernel_available(); ///< the CPU runs rows_avx2
+    /// Points from a deep fallback or with h > 0.05 R.
+    long long deep_contacts() const { return deep_contacts_; }
     /// Contacting pairs the last compute took through the register path (certified through:
     /// certified_contact and certified_pair_points, no search); the others ran collide().
-    std::size_t register_path_pairs() const {
-        return register_path_pairs_;
-    }
+    std::size_t register_path_pairs() const { return register_path_pairs_; }
 
 private:
     /// What the pair loop reads and writes per grain, as raw pointers (see compute_grains).
@@ -145,7 +136,7 @@ private:
     struct alignas(64) SoaBlock {
         double value[soa_stride];
     };
-    /// A grain as the row kernel reads its partners, one cache line: copied from the grains'
+    /// A grain as the pair kernel reads its partners, one cache line: copied from the grains'
     /// arrays by the refresh, so that a partner costs one line and one base pointer instead of
     /// six (its vertex count included).
     struct alignas(64) PairGrain {
@@ -154,16 +145,16 @@ private:
         int vertices;
     };
     /// What a row adds to the step's diagnostics, and the springs it wrote in place.
-    struct RowTally {
+    struct LoopTally {
         double overlap = 0.0;
         long long deep = 0, switches = 0;
         std::size_t springs = 0;
         std::size_t register_path = 0; ///< pairs certified through (certified_contact)
     };
-    /// What the row kernel reads of the style and the scene, copied into the kernel's locals:
+    /// What the pair kernel reads of the style and the scene, copied into the kernel's locals:
     /// a store of a spring count (a byte) may alias any member, after which the compiler would
     /// reload each one from the object.
-    struct RowContext {
+    struct PairContext {
         PolygonPairHistory::Record* records;
         ShadowCertificate* certificates;
         const double* damping;
@@ -182,25 +173,25 @@ private:
     template <bool Friction, bool Record> void compute_grains(double spring_dt);
     /// Neighbour pair p of grain i: the reach test, the still-separated test and the path of a
     /// pair certified through (certified_contact, certified_pair_points) in registers,
-    /// general_pair for the others; adds to tally. a, c and tally are the caller's locals (rows
-    /// copies the style's arrays once).
+    /// general_pair for the others; adds to tally. a, c and tally are the caller's locals
+    /// (all_pairs copies the style's arrays once).
     template <bool Friction, bool Record>
-    [[gnu::always_inline]] void pair_kernel(const PairArrays& a, const RowContext& c, int i, int p,
-                                            double spring_dt, ShadowPoint* pts, RowTally& tally);
+    [[gnu::always_inline]] void pair_kernel(const PairArrays& a, const PairContext& c, int i, int p,
+                                            double spring_dt, ShadowPoint* pts, LoopTally& tally);
     /// Every neighbour pair in list order: the pair loop's out-of-line function (its registers
     /// are its own), with the pair kernel inlined.
     template <bool Friction, bool Record>
-    RowTally rows(const PairArrays& a, const RowContext& context, double spring_dt,
-                  ShadowPoint* pts);
+    LoopTally rows(const PairArrays& a, const PairContext& context, double spring_dt,
+                   ShadowPoint* pts);
     /// rows compiled for AVX2 (the same operations, so the same forces), chosen when the CPU
     /// has it.
     template <bool Friction, bool Record>
-    RowTally rows_avx2(const PairArrays& a, const RowContext& context, double spring_dt,
-                       ShadowPoint* pts);
+    LoopTally rows_avx2(const PairArrays& a, const PairContext& context, double spring_dt,
+                        ShadowPoint* pts);
     /// The loop of rows and rows_avx2.
     template <bool Friction, bool Record>
-    [[gnu::always_inline]] RowTally all_pairs(const PairArrays& a, const RowContext& context,
-                                              double spring_dt, ShadowPoint* pts);
+    [[gnu::always_inline]] LoopTally all_pairs(const PairArrays& a, const PairContext& context,
+                                               double spring_dt, ShadowPoint* pts);
     /// Pair (i, j) in slot `slot` by the full narrow phase (collide) and pair_points: every pair
     /// that is not certified through, or whose springs need matching.
     template <bool Friction, bool Record>
@@ -214,9 +205,9 @@ private:
     /// springs of the pair are its points' in order (match_in_order's common answer). False,
     /// with nothing written, when they are not: the general path then runs for the pair.
     template <bool Friction, bool Record>
-    bool certified_pair_points(const PairArrays& a, const RowContext& c, const PairOwner& gi,
+    bool certified_pair_points(const PairArrays& a, const PairContext& c, const PairOwner& gi,
                                const ContactEnds& ends, int j, std::size_t p, double spring_dt,
-                               RowTally& tally);
+                               LoopTally& tally);
     template <bool Friction, bool Record>
     PairTally deep_pair_points(PairArrays a, const ShadowPoint* pts, int count, int i, int j,
                                std::size_t p, double gn, double spring_dt);
