@@ -402,8 +402,10 @@ template <bool Padded>
     }
 
     const ContactType type = positive >= 2 ? ContactType::edge_edge : ContactType::corner_edge;
-    // All three slots that a pair can fill, unconditionally: a loop over the count costs more.
-    out[0].type = out[1].type = out[2].type = type;
+    // All four slots, unconditionally (a loop over the count costs more): a slot past the count
+    // is unread, and one within it always gets the type (the fourth point, of a polygon with
+    // four vertices within alert, kept the type of an earlier call's).
+    out[0].type = out[1].type = out[2].type = out[3].type = type;
     return count;
 }
 
@@ -479,8 +481,10 @@ int collide_wall(const PolygonView& pi, Vec2 wall_point, Vec2 wall_normal, doubl
     int positive = 0;
     for (int k = 0; k < count; ++k) positive += out[k].h > 0.0 ? 1 : 0;
     const ContactType type = positive >= 2 ? ContactType::edge_edge : ContactType::corner_edge;
-    // All three slots that a pair can fill, unconditionally: a loop over the count costs more.
-    out[0].type = out[1].type = out[2].type = type;
+    // All four slots, unconditionally (a loop over the count costs more): a slot past the count
+    // is unread, and one within it always gets the type (the fourth point, of a polygon with
+    // four vertices within alert, kept the type of an earlier call's).
+    out[0].type = out[1].type = out[2].type = out[3].type = type;
     return count;
 }
 
