@@ -6,8 +6,8 @@
 // collide_wall() on the world-frame polygon rebuilt from the grain's state, by the refresh's own
 // operations (the same doubles), so the points must agree bit for bit: feature ids, positions,
 // normals, depths, types and point counts, in order.
+#include "geometry/ShadowOverlap.h"
 #include "grains/Orientation.h"
-#include "styles/pair/polygon_shadow.h"
 #include "support/Scene.h"
 
 #include <gtest/gtest.h>
@@ -16,6 +16,8 @@
 #include <map>
 #include <numbers>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 using namespace granula;
@@ -23,14 +25,6 @@ using namespace granula;
 namespace {
 
 constexpr double pi = std::numbers::pi;
-
-struct WallScene : test::Scene {
-    explicit WallScene(const std::string& coeff) {
-        pair_style("polygon/shadow");
-        pair(coeff);
-    }
-    PolygonShadowPair& poly() { return dynamic_cast<PolygonShadowPair&>(*sim.pair); }
-};
 
 /// Grain row i's polygon in the world frame now, as the refresh computes it (libmvec's cos and
 /// sin of the angle, the body-frame vertex rotated, scaled and moved).
@@ -111,7 +105,9 @@ TEST_P(PolygonWalls, EveryWallPointIsCollideWallsOwn) {
     std::ostringstream coeff;
     coeff.precision(17);
     coeff << "kn 1e4 mu 0.4 damping 0.1 alert " << alert;
-    WallScene s(coeff.str());
+    test::Scene s;
+    s.pair_style("polygon/shadow");
+    s.pair(coeff.str());
     std::vector<int> shapes{
         s.hexagon_shape(0.3), s.hexagon_shape(0.5),
         s.polygon_shape("square", {{-0.7, -0.7}, {0.7, -0.7}, {0.7, 0.7}, {-0.7, 0.7}})};
