@@ -3,6 +3,7 @@
 #include "geometry/PaddedSearch.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -458,6 +459,36 @@ void write_soa(const Vec2* vertex, const Vec2* normal, const double* length, int
 int collide_wall(const PolygonView& pi, Vec2 wall_point, Vec2 wall_normal, double alert,
                  ShadowPoint out[4]) {
     const double c = dot(wall_normal, wall_point);
+    if (pi.soa != nullptr) {
+        // A padded polygon: the depths of all its vertices at once, with no branch on which are
+        // within alert (the loop below mispredicts on each one that is). With at most four
+        // within alert its points are those vertices in order, as the loop would find them.
+        const double* b = pi.soa;
+        double h[soa_width];
+        unsigned within = 0;
+        for (int k = 0; k < soa_width; ++k) {
+            h[k] = c - (wall_normal.x * b[k] + wall_normal.y * b[soa_width + k]);
+            within |= static_cast<unsigned>(h[k] > -alert) << k;
+        }
+        within &= (1u << pi.n) - 1u; // not the padding's copies of vertex 0
+        if (std::popcount(within) <= 4) {
+            int count = 0, positive = 0;
+            for (unsigned m = within; m != 0; m &= m - 1) {
+                const int k = std::countr_zero(m);
+                ShadowPoint& o = out[count++];
+                o.x = Vec2{b[k], b[soa_width + k]} + (0.5 * h[k]) * wall_normal;
+                o.n = -wall_normal;
+                o.h = h[k];
+                o.id = feature_pair(vertex_feature(k), edge_feature(0));
+                o.fallback = false;
+                positive += h[k] > 0.0 ? 1 : 0;
+            }
+            const ContactType type =
+                positive >= 2 ? ContactType::edge_edge : ContactType::corner_edge;
+            out[0].type = out[1].type = out[2].type = out[3].type = type;
+            return count;
+        }
+    }
     int count = 0;
     for (int k = 0; k < pi.n; ++k) {
         const double h = c - dot(wall_normal, vertex_at(pi, k));

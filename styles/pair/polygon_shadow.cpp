@@ -6,7 +6,6 @@
 #include "run/Simulation.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstring>
 #include <fmt/format.h>
@@ -804,17 +803,21 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_walls(doub
         const Vec2 wall_point = side < 2 ? Vec2{wall.position, 0.0} : Vec2{0.0, wall.position};
         const double sign = (side == xlo || side == ylo) ? 1.0 : -1.0;
         const Vec2 wall_velocity = side < 2 ? Vec2{wall.velocity, 0.0} : Vec2{0.0, wall.velocity};
-        const double c = dot(inward, wall_point); // collide_wall's
         for (int i : wall_candidates_[side]) {
             const double coord = side < 2 ? g.x[i].x : g.x[i].y;
             if (sign * (coord - wall.position) >= bound_[i] + alert_) continue;
+            const PolygonView pi = view(i);
+            const int count = collide_wall(pi, wall_point, inward, alert_, pts);
+            int active = 0;
+            for (int k = 0; k < count; ++k) active += pts[k].h > 0.0 ? 1 : 0;
+            if (active == 0) continue;
             const std::size_t slot = 4 * static_cast<std::size_t>(i) + side;
             const double gn = damp * std::sqrt(g.mass[i]); // a wall has infinite mass
             if constexpr (Friction)
                 point_law.mu = mu_override_ && g.mu[i] >= 0 ? std::min(g.mu[i], law.mu) : law.mu;
-            // The law at point q, one of `active` penetrating points of the grain.
-            const auto apply = [&](const ShadowPoint& q, int active)
-                __attribute__((always_inline)) {
+            for (int k = 0; k < count; ++k) {
+                const ShadowPoint& q = pts[k];
+                if (!(q.h > 0.0)) continue;
                 double xi = 0.0;
                 if constexpr (Friction) {
                     bool found = false;
@@ -844,48 +847,7 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_walls(doub
                     table.push_back(ContactPoint{i, -1 - side, q.id, q.x, q.n, q.h, cf.fn, cf.ft,
                                                  q.type, static_cast<std::uint8_t>(active),
                                                  cf.sliding});
-            };
-            const PolygonView pi = view(i);
-            if (pi.soa != nullptr) {
-                // A padded polygon: collide_wall's depths for all its vertices, with no branch
-                // on which are within alert (a loop over the vertices would mispredict on each
-                // one that is); its points are those vertices in order, unless more than four
-                // are within alert, where collide_wall keeps the deepest four.
-                const double* b = pi.soa;
-                double h[soa_width];
-                unsigned within = 0, penetrating = 0;
-                for (int k = 0; k < soa_width; ++k) {
-                    h[k] = c - (inward.x * b[k] + inward.y * b[soa_width + k]);
-                    within |= static_cast<unsigned>(h[k] > -alert_) << k;
-                    penetrating |= static_cast<unsigned>(h[k] > 0.0) << k;
-                }
-                const unsigned real = (1u << pi.n) - 1u; // not the padding's copies of vertex 0
-                within &= real;
-                penetrating &= within;
-                if (std::popcount(within) <= 4) {
-                    if (penetrating == 0) continue;
-                    const int active = std::popcount(penetrating);
-                    const ContactType type =
-                        active >= 2 ? ContactType::edge_edge : ContactType::corner_edge;
-                    for (unsigned m = penetrating; m != 0; m &= m - 1) {
-                        const int k = std::countr_zero(m);
-                        ShadowPoint q;
-                        q.x = Vec2{b[k], b[soa_width + k]} + (0.5 * h[k]) * inward;
-                        q.n = -inward;
-                        q.h = h[k];
-                        q.id = feature_pair(vertex_feature(k), edge_feature(0));
-                        q.type = type;
-                        apply(q, active);
-                    }
-                    continue;
-                }
             }
-            const int count = collide_wall(pi, wall_point, inward, alert_, pts);
-            int active = 0;
-            for (int k = 0; k < count; ++k) active += pts[k].h > 0.0 ? 1 : 0;
-            if (active == 0) continue;
-            for (int k = 0; k < count; ++k)
-                if (pts[k].h > 0.0) apply(pts[k], active);
         }
     }
     max_overlap_ = max_overlap;

@@ -1,11 +1,11 @@
 // pair_style polygon/shadow against the walls: the points it applies its law at are those of
-// collide_wall() (src/geometry/ShadowOverlap), the reference, for every polygon family the style
-// takes a path for. A polygon of at most soa_width vertices is read from its padded block, all of
-// its depths at once with no branch per vertex; any other polygon, and a padded one with more than
-// four vertices within alert, goes through collide_wall() itself. The reference here is
+// collide_wall() (src/geometry/ShadowOverlap) on the plain polygon, for every polygon family. The
+// style hands collide_wall() a polygon of at most soa_width vertices as its padded block, whose
+// depths collide_wall() computes all at once with no branch per vertex (unless more than four
+// are within alert); any other polygon through the loop over its vertices. The reference here is
 // collide_wall() on the world-frame polygon rebuilt from the grain's state, by the refresh's own
-// operations (the same doubles), so the points must agree bit for bit: feature ids, positions,
-// normals, depths, types and point counts, in order.
+// operations (the same doubles), without a block, so the points must agree bit for bit: feature
+// ids, positions, normals, depths, types and point counts, in order.
 #include "geometry/ShadowOverlap.h"
 #include "grains/Orientation.h"
 #include "support/Scene.h"
