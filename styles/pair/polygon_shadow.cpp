@@ -11,7 +11,7 @@
 #include <fmt/format.h>
 #include <limits>
 #if defined(__SSE2__)
-#include <emmintrin.h>
+#include <immintrin.h>
 #endif
 
 namespace granula {
@@ -96,14 +96,20 @@ void write_spring(BinaryWriter& w, int tag_i, int tag_j, const Spring& s) {
     w.value(s.body_point.y);
 }
 
-/// The body-frame edges of a shape of soa_width vertices, laid out as write_full_block reads them.
+/// The body-frame edges of a shape of soa_width vertices, laid out as write_full_block reads them
+/// (ShapeBlock: c a + s b is rotate()'s product, a negation being exact).
 ShapeBlock body_block(const Shapes& shapes, const ShapeInfo& s) {
     ShapeBlock b;
     for (int k = 0; k < soa_width; ++k) {
-        b.vx[k] = shapes.vertex[s.first + k].x;
-        b.vy[k] = shapes.vertex[s.first + k].y;
-        b.nx[k] = shapes.edge_normal[s.first + k].x;
-        b.ny[k] = shapes.edge_normal[s.first + k].y;
+        const Vec2 v = shapes.vertex[s.first + k], nrm = shapes.edge_normal[s.first + k];
+        b.a[k] = v.x; // c x - s y
+        b.b[k] = -v.y;
+        b.a[soa_width + k] = v.y; // s x + c y, as c y + s x
+        b.b[soa_width + k] = v.x;
+        b.a[2 * soa_width + k] = nrm.x;
+        b.b[2 * soa_width + k] = -nrm.y;
+        b.a[3 * soa_width + k] = nrm.y;
+        b.b[3 * soa_width + k] = nrm.x;
         b.length[k] = shapes.edge_length[s.first + k];
     }
     return b;
@@ -210,6 +216,9 @@ void PolygonShadowPair::size_buffers() {
     inradius_.resize(n);
     bound_.resize(n);
     shape_block_.assign(shapes.count(), ShapeBlock{});
+    shape_radius_.resize(n);
+    all_full_blocks_ = std::all_of(g.shape.begin(), g.shape.end(),
+                                   [&](int t) { return shapes[t].count == soa_width; });
     shortest_edge_.assign(shapes.count(), 1e300);
     for (std::size_t t = 0; t < shapes.count(); ++t) {
         const ShapeInfo& s = shapes[t];
@@ -276,9 +285,9 @@ struct ClockArrays {
 };
 
 /// Grain i's motion clock (set_soa_clock) from its state now (x, theta, size; bound: its
-/// bounding radius now), into its block; rho: its shape's bounding radius, arm: 4 r_max + alert.
+/// bounding radius now); rho: its shape's bounding radius, arm: 4 r_max + alert.
 inline void advance_clock(const ClockArrays& c, std::size_t i, Vec2 x, double theta, double size,
-                          double bound, double rho, double arm, double* block) {
+                          double bound, double rho, double arm) {
     const double r = std::max(bound, c.size[i] * rho);
     const double moved = norm(x - c.x[i]) + std::abs(theta - c.theta[i]) * (r + arm) +
                          std::abs(size - c.size[i]) * rho;
@@ -287,72 +296,92 @@ inline void advance_clock(const ClockArrays& c, std::size_t i, Vec2 x, double th
     c.x[i] = x;
     c.theta[i] = theta;
     c.size[i] = size;
-    set_soa_clock(block, c.clock[i], c.turn[i]);
 }
+
+#if defined(__x86_64__)
+/// advance_clock for every grain, four at a time (AVX2, no FMA: each operation the scalar one's,
+/// so the same clocks bit for bit; std::max(b, m) is maxpd(m, b), NaN and zeros included).
+[[gnu::target("avx2")]] void advance_clocks_avx2(const ClockArrays& c, const Vec2* x,
+                                                 const double* theta, const double* size,
+                                                 const double* bound, const double* rho, double arm,
+                                                 std::size_t n) {
+    static_assert(sizeof(Vec2) == 2 * sizeof(double), "x, y adjacent");
+    const __m256d arm4 = _mm256_set1_pd(arm), grow = _mm256_set1_pd(1.0 + 1e-12);
+    const __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(INT64_MAX));
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+        const __m256d x01 = _mm256_loadu_pd(&x[i].x), x23 = _mm256_loadu_pd(&x[i + 2].x);
+        const __m256d d01 = _mm256_sub_pd(x01, _mm256_loadu_pd(&c.x[i].x));
+        const __m256d d23 = _mm256_sub_pd(x23, _mm256_loadu_pd(&c.x[i + 2].x));
+        // dx dx + dy dy of grains 0, 2, 1, 3, then in order
+        const __m256d h = _mm256_hadd_pd(_mm256_mul_pd(d01, d01), _mm256_mul_pd(d23, d23));
+        const __m256d dist = _mm256_sqrt_pd(_mm256_permute4x64_pd(h, 0xD8));
+        const __m256d th = _mm256_loadu_pd(theta + i), sz = _mm256_loadu_pd(size + i);
+        const __m256d old_size = _mm256_loadu_pd(c.size + i), r_shape = _mm256_loadu_pd(rho + i);
+        const __m256d dth =
+            _mm256_and_pd(_mm256_sub_pd(th, _mm256_loadu_pd(c.theta + i)), magnitude);
+        const __m256d dsz = _mm256_and_pd(_mm256_sub_pd(sz, old_size), magnitude);
+        const __m256d r =
+            _mm256_max_pd(_mm256_mul_pd(old_size, r_shape), _mm256_loadu_pd(bound + i));
+        const __m256d moved =
+            _mm256_add_pd(_mm256_add_pd(dist, _mm256_mul_pd(dth, _mm256_add_pd(r, arm4))),
+                          _mm256_mul_pd(dsz, r_shape));
+        _mm256_storeu_pd(c.clock + i,
+                         _mm256_add_pd(_mm256_loadu_pd(c.clock + i), _mm256_mul_pd(moved, grow)));
+        _mm256_storeu_pd(c.turn + i,
+                         _mm256_add_pd(_mm256_loadu_pd(c.turn + i), _mm256_mul_pd(dth, grow)));
+        _mm256_storeu_pd(&c.x[i].x, x01);
+        _mm256_storeu_pd(&c.x[i + 2].x, x23);
+        _mm256_storeu_pd(c.theta + i, th);
+        _mm256_storeu_pd(c.size + i, sz);
+    }
+    for (; i < n; ++i) advance_clock(c, i, x[i], theta[i], size[i], bound[i], rho[i], arm);
+}
+#endif
 
 } // namespace
 
 namespace {
 
+using Quad = double __attribute__((vector_size(32)));
+
 /// The world-frame edges of a full padded block (a hexagon's) from its shape's body-frame block:
 /// what set_soa_edge(block, k, x + scale rotate(vertex), rotate(normal), scale length) writes,
-/// the same operations in the same order (so the same values, bit for bit), two edges per SSE2
-/// instruction. GCC does not vectorise the plain loops by itself (it cannot rule out that the
-/// shape block and the grain block overlap).
+/// the same operations on the same doubles (so the same values, bit for bit), four doubles of
+/// the flat block per AVX2 instruction (two SSE2 ones in the baseline build). GCC does not
+/// vectorise the plain loops by itself (it cannot rule out that the two blocks overlap).
 [[gnu::always_inline]] inline void write_full_block(const ShapeBlock& b, Vec2 x, double c,
                                                     double sn, double scale, double* out) {
-#if defined(__SSE2__)
-    static_assert(soa_width % 2 == 0, "edges in pairs, each array 16-byte aligned in the block");
-    const __m128d cc = _mm_set1_pd(c), ss = _mm_set1_pd(sn), sc = _mm_set1_pd(scale);
-    const __m128d px = _mm_set1_pd(x.x), py = _mm_set1_pd(x.y);
-    for (int k = 0; k < soa_width; k += 2) {
-        const __m128d bvx = _mm_loadu_pd(b.vx + k), bvy = _mm_loadu_pd(b.vy + k);
-        const __m128d bnx = _mm_loadu_pd(b.nx + k), bny = _mm_loadu_pd(b.ny + k);
-        const __m128d vx =
-            _mm_add_pd(px, _mm_mul_pd(sc, _mm_sub_pd(_mm_mul_pd(cc, bvx), _mm_mul_pd(ss, bvy))));
-        const __m128d vy =
-            _mm_add_pd(py, _mm_mul_pd(sc, _mm_add_pd(_mm_mul_pd(ss, bvx), _mm_mul_pd(cc, bvy))));
-        const __m128d nx = _mm_sub_pd(_mm_mul_pd(cc, bnx), _mm_mul_pd(ss, bny));
-        const __m128d ny = _mm_add_pd(_mm_mul_pd(ss, bnx), _mm_mul_pd(cc, bny));
-        _mm_store_pd(out + k, vx);
-        _mm_store_pd(out + soa_width + k, vy);
-        _mm_store_pd(out + 2 * soa_width + k, nx);
-        _mm_store_pd(out + 3 * soa_width + k, ny);
-        _mm_store_pd(out + 4 * soa_width + k, _mm_mul_pd(sc, _mm_loadu_pd(b.length + k)));
+    static_assert(soa_width == 6,
+                  "the vertices' x then y on three quads: x x x x, x x y y, y y y y");
+    const Quad cc = {c, c, c, c}, ss = {sn, sn, sn, sn}, sc = {scale, scale, scale, scale};
+    const Quad cx = {x.x, x.x, x.x, x.x}, cxy = {x.x, x.x, x.y, x.y}, cy = {x.y, x.y, x.y, x.y};
+    // (memcpy: unaligned loads and stores of whole quads, no Quad crossing a call.)
+    for (int q = 0; q < 6; ++q) {
+        Quad a, bb;
+        std::memcpy(&a, b.a + 4 * q, sizeof a);
+        std::memcpy(&bb, b.b + 4 * q, sizeof bb);
+        Quad r = cc * a + ss * bb; // normals: c a + s b
+        if (q < 3)
+            r = (q == 0 ? cx : q == 1 ? cxy : cy) + sc * r; // vertices: x + scale (c a + s b)
+        std::memcpy(out + 4 * q, &r, sizeof r);
     }
-#else
-    for (int k = 0; k < soa_width; ++k) {
-        const double vx = x.x + scale * (c * b.vx[k] - sn * b.vy[k]);
-        const double vy = x.y + scale * (sn * b.vx[k] + c * b.vy[k]);
-        const double nx = c * b.nx[k] - sn * b.ny[k], ny = sn * b.nx[k] + c * b.ny[k];
-        out[k] = vx;
-        out[soa_width + k] = vy;
-        out[2 * soa_width + k] = nx;
-        out[3 * soa_width + k] = ny;
-        out[4 * soa_width + k] = scale * b.length[k];
-    }
-#endif
+    Quad len;
+    std::memcpy(&len, b.length, sizeof len);
+    len = sc * len;
+    std::memcpy(out + 4 * soa_width, &len, sizeof len);
+    out[4 * soa_width + 4] = scale * b.length[4];
+    out[4 * soa_width + 5] = scale * b.length[5];
 }
 
 } // namespace
 
-void PolygonShadowPair::refresh_polygons() {
+template <bool ClocksDone>
+inline void PolygonShadowPair::refresh_loop(std::size_t begin, std::size_t end) {
     const Grains& g = sim_.grains;
     const Shapes& shapes = sim_.shapes;
-    const std::size_t n = g.count();
-    cos_sin(g.theta, cos_, sin_);
-    // The bounds first: the motion clocks' arm takes the largest of this step and the last.
-    double rmax = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-        bound_[i] = g.size[i] * shapes[g.shape[i]].bounding_radius;
-        rmax = std::max(rmax, bound_[i]);
-    }
-    // The farthest a vertex of a partner can be from an edge of the grain: both within their
-    // bounding circles plus alert (pairs beyond are skipped, and lose their certificate).
-    const double arm = 4.0 * std::max(rmax, clock_rmax_) + alert_;
-    // Without certificates nothing reads the clocks: they stand still.
-    const bool clocks = certify_;
-    if (clocks) clock_rmax_ = rmax;
+    const double arm = refresh_arm_;
+    const bool clocks = refresh_clocks_;
     // The loop's arrays in locals (see ClockArrays).
     const ClockArrays clock{clock_.data(), turn_.data(), clock_x_.data(), clock_theta_.data(),
                             clock_size_.data()};
@@ -368,10 +397,16 @@ void PolygonShadowPair::refresh_polygons() {
     SoaBlock* const blocks = soa_.data();
     PairGrain* const pair_grain = pair_grain_.data();
     const ShapeBlock* const shape_block = shape_block_.data();
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = begin; i < end; ++i) {
         const ShapeInfo& s = shapes[shape[i]];
         const double c = cosine[i], sn = sine[i], scale = size[i];
-        pair_grain[i] = PairGrain{x[i], v[i], omega[i], bound[i], s.count};
+        // Field by field: a PairGrain built whole is a temporary on the stack, then copied.
+        PairGrain& pg = pair_grain[i];
+        pg.x = x[i];
+        pg.v = v[i];
+        pg.omega = omega[i];
+        pg.bound = bound[i];
+        pg.vertices = s.count;
         if (s.count <= soa_width) {
             // Straight into the padded block, which is all the narrow phase and the walls read
             // of such a grain (the arrays below stay unwritten for it).
@@ -387,9 +422,12 @@ void PolygonShadowPair::refresh_polygons() {
                                  scale * shapes.edge_length[s.first + k]);
                 pad_soa(block, s.count);
             }
-            if (clocks)
-                advance_clock(clock, i, x[i], theta[i], scale, bound[i], s.bounding_radius, arm,
-                              block);
+            if (clocks) {
+                if constexpr (!ClocksDone)
+                    advance_clock(clock, i, x[i], theta[i], scale, bound[i], s.bounding_radius,
+                                  arm);
+                set_soa_clock(block, clock.clock[i], clock.turn[i]);
+            }
             continue;
         }
         double inradius = 1e300;
@@ -405,6 +443,70 @@ void PolygonShadowPair::refresh_polygons() {
         }
         inradius_[i] = inradius;
     }
+}
+
+template <bool ClocksDone>
+[[gnu::noinline]] void PolygonShadowPair::refresh_grains(std::size_t begin, std::size_t end) {
+    refresh_loop<ClocksDone>(begin, end);
+}
+
+#if defined(__x86_64__)
+// The same loop compiled for AVX2 (VEX: a block's quads in one instruction each). No FMA, so
+// the same blocks bit for bit (AVX2PairLoopIsTheBaselineOneBitForBit runs both).
+template <bool ClocksDone>
+[[gnu::noinline, gnu::target("avx2")]] void
+PolygonShadowPair::refresh_grains_avx2(std::size_t begin, std::size_t end) {
+    refresh_loop<ClocksDone>(begin, end);
+}
+#endif
+
+void PolygonShadowPair::refresh_polygons() {
+    const Grains& g = sim_.grains;
+    const Shapes& shapes = sim_.shapes;
+    const std::size_t n = g.count();
+    cos_sin(g.theta, cos_, sin_);
+    // The bounds first: the motion clocks' arm takes the largest of this step and the last.
+    double rmax = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        shape_radius_[i] = shapes[g.shape[i]].bounding_radius;
+        bound_[i] = g.size[i] * shape_radius_[i];
+        rmax = std::max(rmax, bound_[i]);
+    }
+    // The farthest a vertex of a partner can be from an edge of the grain: both within their
+    // bounding circles plus alert (pairs beyond are skipped, and lose their certificate).
+    const double arm = 4.0 * std::max(rmax, clock_rmax_) + alert_;
+    // Without certificates nothing reads the clocks: they stand still.
+    const bool clocks = certify_;
+    if (clocks) clock_rmax_ = rmax;
+#if defined(__x86_64__)
+    if (wide_kernel_) {
+        // Every grain a full block (the study's hexagons): the clocks in a pass of their own,
+        // four grains at a time, then copied into the blocks.
+        if (clocks && all_full_blocks_) {
+            const ClockArrays clock{clock_.data(), turn_.data(), clock_x_.data(),
+                                    clock_theta_.data(), clock_size_.data()};
+            advance_clocks_avx2(clock, g.x.data(), g.theta.data(), g.size.data(), bound_.data(),
+                                shape_radius_.data(), arm, n);
+            refresh_clocks_done_ = true;
+        } else {
+            refresh_clocks_done_ = false;
+        }
+    }
+#endif
+    refresh_arm_ = arm;
+    refresh_clocks_ = clocks;
+    refreshed_ = 0;
+}
+
+void PolygonShadowPair::refresh_range(std::size_t begin, std::size_t end) {
+#if defined(__x86_64__)
+    if (wide_kernel_) {
+        refresh_clocks_done_ ? refresh_grains_avx2<true>(begin, end)
+                             : refresh_grains_avx2<false>(begin, end);
+        return;
+    }
+#endif
+    refresh_grains<false>(begin, end);
 }
 
 double PolygonShadowPair::match_tolerance(int i) const {
@@ -682,9 +784,40 @@ PolygonShadowPair::all_pairs(const PairArrays& arrays, const PairContext& contex
     const PairArrays a = arrays;
     LoopTally tally;
     // Pair by pair in list order (rows in order, each row's pairs in order): the sums on every
-    // grain are those of the loop over rows.
-    for (int p = 0; p < c.pair_count; ++p)
-        pair_kernel<Friction, Record>(a, c, c.row[p], p, spring_dt, pts, tally);
+    // grain are those of the loop over rows. In chunks of refresh_chunk pairs: before a chunk
+    // the refresh writes the blocks of the grains it reads (refresh_need_), so that they are
+    // still in cache when read (written all before the loop, the pair loop's other streams
+    // evicted each block from L2 just before its pairs came); during a chunk the next one's
+    // block lines are asked for, to be written (without, the refresh waits on each from L3).
+    std::size_t refreshed = refreshed_;
+    for (int p0 = 0; p0 < c.pair_count; p0 += refresh_chunk) {
+        const std::size_t need = static_cast<std::size_t>(c.refresh_need[p0 / refresh_chunk]);
+        if (need > refreshed) {
+            refresh_range(refreshed, need);
+            refreshed = need;
+        }
+        const int p1 = std::min(c.pair_count, p0 + refresh_chunk);
+        // The next chunk's blocks asked for, to be written: half a block and half a PairGrain
+        // line per pair.
+        const std::size_t next = p1 < c.pair_count
+                                     ? static_cast<std::size_t>(c.refresh_need[p1 / refresh_chunk])
+                                     : refreshed;
+        const char* line = reinterpret_cast<const char*>(c.soa + refreshed);
+        const char* const line_end =
+            reinterpret_cast<const char*>(c.soa + std::max(next, refreshed));
+        const char* pg = reinterpret_cast<const char*>(c.grains + refreshed);
+        for (int p = p0; p < p1; ++p) {
+            if (line < line_end) {
+                __builtin_prefetch(line, 1);
+                __builtin_prefetch(line + 64, 1);
+                __builtin_prefetch(pg, 1);
+                line += 128;
+                pg += 32;
+            }
+            pair_kernel<Friction, Record>(a, c, c.row[p], p, spring_dt, pts, tally);
+        }
+    }
+    refreshed_ = refreshed;
     // A copy: `tally` itself stays a local (in registers) instead of being the return slot,
     // which is memory the compiler would update at every pair.
     const LoopTally out = tally;
@@ -758,6 +891,14 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
         for (int i = 0; i < n; ++i)
             std::fill(pair_row_.begin() + nl.first[i], pair_row_.begin() + nl.first[i + 1], i);
         pair_row_builds_ = nl.builds;
+        const std::size_t chunks = (nl.pair_count() + refresh_chunk - 1) / refresh_chunk;
+        refresh_need_.assign(chunks + 1, 0);
+        int need = 0;
+        for (std::size_t p = 0; p < nl.pair_count(); ++p) {
+            need = std::max(need, 1 + std::max(pair_row_[p], nl.partner[p]));
+            int& chunk_need = refresh_need_[p / refresh_chunk];
+            chunk_need = std::max(chunk_need, need);
+        }
     }
     const PairContext context{history_.data(),
                               certificates_.data(),
@@ -767,18 +908,25 @@ template <bool Friction, bool Record> void PolygonShadowPair::compute_grains(dou
                               pair_row_.data(),
                               nl.partner.data(),
                               static_cast<int>(nl.pair_count()),
+                              refresh_need_.data(),
                               coeff_.grain,
                               g.mu.data(),
                               mu_override_,
                               certify_,
                               mode_,
                               alert_};
+    if (!chunked_refresh_) { // every block before the first pair (the check of the chunks)
+        refresh_range(0, static_cast<std::size_t>(n));
+        refreshed_ = static_cast<std::size_t>(n);
+    }
 #if defined(__x86_64__)
     const LoopTally t = wide_kernel_ ? rows_avx2<Friction, Record>(a, context, spring_dt, pts)
                                      : rows<Friction, Record>(a, context, spring_dt, pts);
 #else
     const LoopTally t = rows<Friction, Record>(a, context, spring_dt, pts);
 #endif
+    refresh_range(refreshed_, static_cast<std::size_t>(n)); // the grains no pair reads
+    refreshed_ = static_cast<std::size_t>(n);
     max_overlap_ = std::max(max_overlap_, t.overlap);
     deep_contacts_ += t.deep;
     reference_switches_ += t.switches;

@@ -38,9 +38,13 @@
 // of its separations can have moved since the run began), so that a pair's search can reuse its
 // certificate (ShadowCertificate) and evaluate two edges instead of twelve, with the same
 // answer; a pair that leaves reach drops its certificate (the clock's bound assumes reach).
-// Refresh: one pass over the grains writes each one's padded block and advances its clock; a
-// hexagon's block comes from its shape's body-frame block (ShapeBlock) with SSE2, two edges per
-// instruction, the same operations as the scalar rotation, and its PairGrain record.
+// Refresh: cos and sin of every angle (libmvec's widest variant), the bounds, and the motion
+// clocks (advance_clock; four grains per AVX2 instruction when every grain is a hexagon), in
+// passes of their own; then each grain's padded block and PairGrain record, written chunk by
+// chunk inside the pair loop just before the first pairs that read them (refresh_chunk), and
+// for the grains no pair reads after it. A hexagon's block comes from its shape's body-frame
+// block (ShapeBlock), four doubles per AVX2 instruction, the same operations as the scalar
+// rotation.
 // Pair loop: one pass over the neighbour pairs in list order (rows; rows_avx2, the same loop
 // compiled for AVX2, when the CPU has it); a pair still separated along its cached axis costs
 // one edge; a pair certified through takes the register path (CertifiedShadow.h: both ends and
@@ -60,12 +64,16 @@
 
 namespace granula {
 
-/// The body-frame edges of a shape of soa_width vertices (hexagons) as structure of arrays, from
-/// which the refresh writes a grain's padded block with loops of fixed length.
+/// The body-frame edges of a shape of soa_width vertices (hexagons), laid out as the first
+/// 5 soa_width doubles of a grain's padded block, so that the refresh writes a block with loops
+/// of fixed length over flat arrays (four doubles per AVX2 instruction): at flat index m of the
+/// rotated part (vertices' x, vertices' y, normals' x, normals' y), the world-frame value is
+/// c a[m] + s b[m] (then times the size, plus the centre, for the vertices): for a vertex's x,
+/// a = x, b = -y; for its y, a = y, b = x (the same products and sums as rotate()'s).
 struct ShapeBlock {
-    double vx[soa_width] = {}, vy[soa_width] = {}; ///< vertices
-    double nx[soa_width] = {}, ny[soa_width] = {}; ///< outward edge normals
-    double length[soa_width] = {};
+    alignas(32) double a[4 * soa_width] = {};
+    alignas(32) double b[4 * soa_width] = {};
+    alignas(32) double length[soa_width] = {};
 };
 
 class PolygonShadowPair : public Pair {
@@ -99,6 +107,10 @@ public:
     /// Off: the pair loop's baseline (SSE2) build even on a CPU with AVX2. The same forces bit
     /// for bit either way; this exists to check that they are.
     void use_wide_kernel(bool on) { wide_kernel_ = on && wide_kernel_available(); }
+    /// Off: the refresh writes every grain's block before the pair loop, instead of chunk by
+    /// chunk just ahead of the pairs that read them (refresh_chunk). The same forces bit for bit
+    /// either way; this exists to check that they are.
+    void use_chunked_refresh(bool on) { chunked_refresh_ = on; }
     static bool wide_kernel_available(); ///< the CPU runs rows_avx2
     /// Points from a deep fallback or with h > 0.05 R.
     long long deep_contacts() const { return deep_contacts_; }
@@ -107,6 +119,9 @@ public:
     std::size_t register_path_pairs() const { return register_path_pairs_; }
 
 private:
+    /// Pairs per chunk of the pair loop: before each, the refresh writes the blocks of the grains
+    /// the chunk reads (refresh_need_), so that they are written just before they are read.
+    static constexpr int refresh_chunk = 64;
     /// What the pair loop reads and writes per grain, as raw pointers (see compute_grains).
     struct PairArrays {
         const Vec2* x;
@@ -163,6 +178,7 @@ private:
         const int* row; ///< per neighbour pair, its grain i (the list's row)
         const int* partner;
         int pair_count;
+        const int* refresh_need; ///< per chunk of refresh_chunk pairs: grains refreshed before it
         ContactLaw law;
         const double* grain_mu;
         bool mu_override;
@@ -214,6 +230,16 @@ private:
     template <bool Friction, bool Record> void compute_walls(double spring_dt);
     void size_buffers();
     void refresh_polygons();
+    /// The refresh's pass over the grains: blocks, PairGrain records and the motion clocks (or,
+    /// ClocksDone, the clocks advanced before by advance_clocks_avx2 copied into the blocks).
+    /// Compiled for the baseline and for AVX2: the same operations, so the same blocks bit for
+    /// bit.
+    template <bool ClocksDone> void refresh_grains(std::size_t begin, std::size_t end);
+    template <bool ClocksDone> void refresh_grains_avx2(std::size_t begin, std::size_t end);
+    template <bool ClocksDone>
+    [[gnu::always_inline]] void refresh_loop(std::size_t begin, std::size_t end);
+    /// Grains [begin, end) through refresh_grains (the variant refresh_polygons chose).
+    void refresh_range(std::size_t begin, std::size_t end);
     double match_tolerance(int i) const; ///< spring matching's reach: 5% of the shortest edge
     PolygonView view(int i) const; ///< grain i as the narrow phase sees it (after the refresh)
     void restore_saved_state();
@@ -250,11 +276,18 @@ private:
     std::vector<double> cos_, sin_; ///< of each grain's angle, one vectorised pass per step
     std::vector<double> bound_;     ///< bounding radius of each grain now
     std::vector<ShapeBlock> shape_block_; ///< per shape of soa_width vertices, its body frame
+    std::vector<double> shape_radius_;    ///< per grain, its shape's bounding radius
+    bool all_full_blocks_ = false;        ///< every grain has soa_width vertices
     std::vector<double> shortest_edge_;   ///< per shape, at unit size
     std::vector<SoaBlock> soa_;
     std::vector<PairGrain> pair_grain_; ///< per grain, written by the refresh
     std::vector<int> pair_row_;         ///< per neighbour pair, its row (grain i)
-    long long pair_row_builds_ = -1;    ///< the list's build pair_row_ is of
+    std::vector<int> refresh_need_;     ///< per chunk of pairs, 1 + the largest grain it reads
+    std::size_t refreshed_ = 0;         ///< grains whose block this step's refresh wrote
+    double refresh_arm_ = 0.0;
+    bool refresh_clocks_ = false, refresh_clocks_done_ = false;
+    bool chunked_refresh_ = true;
+    long long pair_row_builds_ = -1; ///< the list's build pair_row_ is of
     // Motion clock per grain (set_soa_clock) and the state it was last advanced from.
     std::vector<double> clock_, turn_;
     std::vector<Vec2> clock_x_;
