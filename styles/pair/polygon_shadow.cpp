@@ -727,15 +727,10 @@ PolygonShadowPair::pair_kernel(const PairArrays& a, const PairContext& c, int i,
     const int ni = own.vertices;
     const double* const bi = ni <= soa_width ? c.soa[i].value : nullptr;
     const PairOwner gi{load(own.x), load(own.v), own.omega, a.cos[i], a.sin[i], own.bound, i};
+    // (j's block and record were written by this chunk's refresh, just before: in cache, and a
+    // prefetch of them, needed while the blocks were written all before the loop, saves
+    // nothing now.)
     const int j = c.partner[p];
-    // Partners are scattered in memory and the narrow phase stalls on the first read of j's
-    // block: ask for the block of the pair after next now (a hint only).
-    if (p + 2 < c.pair_count) {
-        const int j2 = c.partner[p + 2];
-        for (int line = 0; line < static_cast<int>(sizeof(SoaBlock)) / 64; ++line)
-            __builtin_prefetch(reinterpret_cast<const char*>(&c.soa[j2]) + 64 * line);
-        __builtin_prefetch(&c.grains[j2]);
-    }
     const std::size_t slot = static_cast<std::size_t>(p);
     const double reach = gi.bound + c.grains[j].bound + c.alert;
     const PackedVec2 d = load(c.grains[j].x) - gi.x;
