@@ -229,6 +229,10 @@ private:
                                std::size_t p, double gn, double spring_dt);
     template <bool Friction, bool Record> void compute_walls(double spring_dt);
     void size_buffers();
+    /// The step's refresh, first part: cos and sin, the bounds and (every grain a full block)
+    /// the motion clocks. The blocks and PairGrain records are written by refresh_range, chunk
+    /// by chunk inside the pair loop, and the rest after it (compute_grains): until then they
+    /// hold last step's grains.
     void refresh_polygons();
     /// The refresh's pass over the grains: blocks, PairGrain records and the motion clocks (or,
     /// ClocksDone, the clocks advanced before by advance_clocks_avx2 copied into the blocks).
