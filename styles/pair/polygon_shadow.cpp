@@ -21,6 +21,12 @@ namespace {
 constexpr const char* style_name = "polygon/shadow";
 constexpr std::uint32_t state_magic = 0x50534831u; // "PSH1": guards against a foreign buffer
 
+/// The two columns hold the same values bit for bit (a size of -0 is not one of +0: the bounds
+/// computed from either would differ).
+template <class T> bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
 /// Body-frame coordinates of world point x in a grain at c with rotation (cos, sin).
 inline Vec2 to_body(Vec2 x, Vec2 c, Vec2 rot) {
     return rotate(x - c, rot.x, -rot.y);
@@ -217,6 +223,7 @@ void PolygonShadowPair::size_buffers() {
     bound_.resize(n);
     shape_block_.assign(shapes.count(), ShapeBlock{});
     shape_radius_.resize(n);
+    bounds_valid_ = false;
     all_full_blocks_ = std::all_of(g.shape.begin(), g.shape.end(),
                                    [&](int t) { return shapes[t].count == soa_width; });
     shortest_edge_.assign(shapes.count(), 1e300);
@@ -236,6 +243,7 @@ void PolygonShadowPair::size_buffers() {
     clock_x_ = g.x;
     clock_theta_ = g.theta;
     clock_size_ = g.size;
+    clock_sizes_current_ = true;
     clock_rmax_ = 0.0;
     for (std::size_t i = 0; i < n; ++i)
         clock_rmax_ = std::max(clock_rmax_, g.size[i] * shapes[g.shape[i]].bounding_radius);
@@ -301,10 +309,13 @@ inline void advance_clock(const ClockArrays& c, std::size_t i, Vec2 x, double th
 #if defined(__x86_64__)
 /// advance_clock for every grain, four at a time (AVX2, no FMA: each operation the scalar one's,
 /// so the same clocks bit for bit; std::max(b, m) is maxpd(m, b), NaN and zeros included).
-[[gnu::target("avx2")]] void advance_clocks_avx2(const ClockArrays& c, const Vec2* x,
-                                                 const double* theta, const double* size,
-                                                 const double* bound, const double* rho, double arm,
-                                                 std::size_t n) {
+/// SizesFixed: every size is bit for bit the one of the last advance (c.size) and every bound is
+/// that size times rho, so that r is the bound and the growth term adds +0 to a sum >= +0 (or
+/// NaN): it is left out, with the sizes' two streams and rho's, and the same clocks bit for bit.
+template <bool SizesFixed>
+[[gnu::target("avx2")]] void
+advance_clocks_avx2(const ClockArrays& c, const Vec2* x, const double* theta, const double* size,
+                    const double* bound, const double* rho, double arm, std::size_t n) {
     static_assert(sizeof(Vec2) == 2 * sizeof(double), "x, y adjacent");
     const __m256d arm4 = _mm256_set1_pd(arm), grow = _mm256_set1_pd(1.0 + 1e-12);
     const __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(INT64_MAX));
@@ -316,16 +327,24 @@ inline void advance_clock(const ClockArrays& c, std::size_t i, Vec2 x, double th
         // dx dx + dy dy of grains 0, 2, 1, 3, then in order
         const __m256d h = _mm256_hadd_pd(_mm256_mul_pd(d01, d01), _mm256_mul_pd(d23, d23));
         const __m256d dist = _mm256_sqrt_pd(_mm256_permute4x64_pd(h, 0xD8));
-        const __m256d th = _mm256_loadu_pd(theta + i), sz = _mm256_loadu_pd(size + i);
-        const __m256d old_size = _mm256_loadu_pd(c.size + i), r_shape = _mm256_loadu_pd(rho + i);
+        const __m256d th = _mm256_loadu_pd(theta + i);
         const __m256d dth =
             _mm256_and_pd(_mm256_sub_pd(th, _mm256_loadu_pd(c.theta + i)), magnitude);
-        const __m256d dsz = _mm256_and_pd(_mm256_sub_pd(sz, old_size), magnitude);
-        const __m256d r =
-            _mm256_max_pd(_mm256_mul_pd(old_size, r_shape), _mm256_loadu_pd(bound + i));
-        const __m256d moved =
-            _mm256_add_pd(_mm256_add_pd(dist, _mm256_mul_pd(dth, _mm256_add_pd(r, arm4))),
-                          _mm256_mul_pd(dsz, r_shape));
+        __m256d moved;
+        if constexpr (SizesFixed) {
+            const __m256d r = _mm256_loadu_pd(bound + i);
+            moved = _mm256_add_pd(dist, _mm256_mul_pd(dth, _mm256_add_pd(r, arm4)));
+        } else {
+            const __m256d sz = _mm256_loadu_pd(size + i);
+            const __m256d old_size = _mm256_loadu_pd(c.size + i),
+                          r_shape = _mm256_loadu_pd(rho + i);
+            const __m256d dsz = _mm256_and_pd(_mm256_sub_pd(sz, old_size), magnitude);
+            const __m256d r =
+                _mm256_max_pd(_mm256_mul_pd(old_size, r_shape), _mm256_loadu_pd(bound + i));
+            moved = _mm256_add_pd(_mm256_add_pd(dist, _mm256_mul_pd(dth, _mm256_add_pd(r, arm4))),
+                                  _mm256_mul_pd(dsz, r_shape));
+            _mm256_storeu_pd(c.size + i, sz);
+        }
         _mm256_storeu_pd(c.clock + i,
                          _mm256_add_pd(_mm256_loadu_pd(c.clock + i), _mm256_mul_pd(moved, grow)));
         _mm256_storeu_pd(c.turn + i,
@@ -333,7 +352,6 @@ inline void advance_clock(const ClockArrays& c, std::size_t i, Vec2 x, double th
         _mm256_storeu_pd(&c.x[i].x, x01);
         _mm256_storeu_pd(&c.x[i + 2].x, x23);
         _mm256_storeu_pd(c.theta + i, th);
-        _mm256_storeu_pd(c.size + i, sz);
     }
     for (; i < n; ++i) advance_clock(c, i, x[i], theta[i], size[i], bound[i], rho[i], arm);
 }
@@ -466,12 +484,25 @@ void PolygonShadowPair::refresh_polygons() {
     const std::size_t n = g.count();
     cos_sin(g.theta, cos_, sin_);
     // The bounds first: the motion clocks' arm takes the largest of this step and the last.
-    double rmax = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-        shape_radius_[i] = shapes[g.shape[i]].bounding_radius;
-        bound_[i] = g.size[i] * shape_radius_[i];
-        rmax = std::max(rmax, bound_[i]);
+    // They change only with the sizes (fix expand) and the shapes, so they are recomputed only
+    // when either differs, bit for bit, from what they were last computed from: two memcmp
+    // read 60 kB for 5,000 grains, where the pass read and wrote 140 kB with an indexed load
+    // per grain.
+    const bool sizes_fixed =
+        bounds_valid_ && same_bits(g.size, bounds_size_) && same_bits(g.shape, bounds_shape_);
+    if (!sizes_fixed) {
+        double r = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+            shape_radius_[i] = shapes[g.shape[i]].bounding_radius;
+            bound_[i] = g.size[i] * shape_radius_[i];
+            r = std::max(r, bound_[i]);
+        }
+        bounds_size_ = g.size;
+        bounds_shape_ = g.shape;
+        bounds_rmax_ = r;
+        bounds_valid_ = true;
     }
+    const double rmax = bounds_rmax_;
     // The farthest a vertex of a partner can be from an edge of the grain: both within their
     // bounding circles plus alert (pairs beyond are skipped, and lose their certificate).
     const double arm = 4.0 * std::max(rmax, clock_rmax_) + alert_;
@@ -485,8 +516,14 @@ void PolygonShadowPair::refresh_polygons() {
         if (clocks && all_full_blocks_) {
             const ClockArrays clock{clock_.data(), turn_.data(), clock_x_.data(),
                                     clock_theta_.data(), clock_size_.data()};
-            advance_clocks_avx2(clock, g.x.data(), g.theta.data(), g.size.data(), bound_.data(),
-                                shape_radius_.data(), arm, n);
+            // The sizes the clocks last advanced from are this step's when the bounds' are
+            // and the clocks advanced at the last refresh (sizes_fixed: the growth term is +0).
+            if (sizes_fixed && clock_sizes_current_)
+                advance_clocks_avx2<true>(clock, g.x.data(), g.theta.data(), g.size.data(),
+                                          bound_.data(), shape_radius_.data(), arm, n);
+            else
+                advance_clocks_avx2<false>(clock, g.x.data(), g.theta.data(), g.size.data(),
+                                           bound_.data(), shape_radius_.data(), arm, n);
             refresh_clocks_done_ = true;
         } else {
             refresh_clocks_done_ = false;
@@ -495,6 +532,9 @@ void PolygonShadowPair::refresh_polygons() {
 #endif
     refresh_arm_ = arm;
     refresh_clocks_ = clocks;
+    // This refresh advances every grain's clock (in the pass above or in refresh_loop), from
+    // this step's sizes; standing still, the clocks keep older ones.
+    clock_sizes_current_ = clocks;
     refreshed_ = 0;
 }
 

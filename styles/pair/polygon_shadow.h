@@ -38,11 +38,12 @@
 // of its separations can have moved since the run began), so that a pair's search can reuse its
 // certificate (ShadowCertificate) and evaluate two edges instead of twelve, with the same
 // answer; a pair that leaves reach drops its certificate (the clock's bound assumes reach).
-// Refresh: cos and sin of every angle (libmvec's widest variant), the bounds, and the motion
-// clocks (advance_clock; four grains per AVX2 instruction when every grain is a hexagon), in
-// passes of their own; then each grain's padded block and PairGrain record, written chunk by
-// chunk inside the pair loop just before the first pairs that read them (refresh_chunk), and
-// for the grains no pair reads after it. A hexagon's block comes from its shape's body-frame
+// Refresh: cos and sin of every angle (libmvec's widest variant), the bounds (only when a size
+// or a shape changed: two memcmp otherwise), and the motion clocks (advance_clock; four grains
+// per AVX2 instruction when every grain is a hexagon, without the growth term while no size
+// changes), in passes of their own; then each grain's padded block and PairGrain record, written
+// chunk by chunk inside the pair loop just before the first pairs that read them (refresh_chunk),
+// and for the grains no pair reads after it. A hexagon's block comes from its shape's body-frame
 // block (ShapeBlock), four doubles per AVX2 instruction, the same operations as the scalar
 // rotation.
 // Pair loop: one pass over the neighbour pairs in list order (rows; rows_avx2, the same loop
@@ -117,6 +118,10 @@ public:
     /// Contacting pairs the last compute took through the register path (certified through:
     /// certified_contact and certified_pair_points, no search); the others ran collide().
     std::size_t register_path_pairs() const { return register_path_pairs_; }
+    /// Per grain, the bounding radius (size times its shape's) the last compute used.
+    const std::vector<double>& bounds() const { return bound_; }
+    /// Per grain, its motion clock (how far its separations can have moved since the run began).
+    const std::vector<double>& motion_clocks() const { return clock_; }
 
 private:
     /// Pairs per chunk of the pair loop: before each, the refresh writes the blocks of the grains
@@ -281,8 +286,14 @@ private:
     std::vector<double> bound_;     ///< bounding radius of each grain now
     std::vector<ShapeBlock> shape_block_; ///< per shape of soa_width vertices, its body frame
     std::vector<double> shape_radius_;    ///< per grain, its shape's bounding radius
-    bool all_full_blocks_ = false;        ///< every grain has soa_width vertices
-    std::vector<double> shortest_edge_;   ///< per shape, at unit size
+    // What bound_ and shape_radius_ were computed from (refresh_polygons recomputes them when the
+    // sizes or the shapes differ), and their largest bound.
+    std::vector<double> bounds_size_;
+    std::vector<int> bounds_shape_;
+    double bounds_rmax_ = 0.0;
+    bool bounds_valid_ = false;
+    bool all_full_blocks_ = false;      ///< every grain has soa_width vertices
+    std::vector<double> shortest_edge_; ///< per shape, at unit size
     std::vector<SoaBlock> soa_;
     std::vector<PairGrain> pair_grain_; ///< per grain, written by the refresh
     std::vector<int> pair_row_;         ///< per neighbour pair, its row (grain i)
@@ -297,6 +308,7 @@ private:
     std::vector<Vec2> clock_x_;
     std::vector<double> clock_theta_, clock_size_;
     double clock_rmax_ = 0.0;
+    bool clock_sizes_current_ = false; ///< clock_size_ holds the sizes of the last refresh
     bool certify_ = true;
     bool wide_kernel_ = false; ///< rows_avx2 (set by the constructor when the CPU has AVX2)
     std::vector<ShadowCertificate> certificates_; ///< per neighbour pair (collide's)
