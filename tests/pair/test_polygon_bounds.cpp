@@ -7,6 +7,7 @@
 // same certified pairs, as the baseline kernels, whose clocks always take the growth term.
 #include "styles/pair/polygon_shadow.h"
 #include "support/Scene.h"
+#include "support/Trajectory.h"
 
 #include <gtest/gtest.h>
 
@@ -93,12 +94,9 @@ TEST(PolygonShadowBounds, GrowingPileIsTheBaselineOneBitForBit) {
             << "step " << step;
         most_certified = std::max(most_certified, wide.poly().certified_pairs());
     }
-    const Grains &a = wide.sim.grains, &b = baseline.sim.grains;
-    for (std::size_t i = 0; i < a.count(); ++i) {
-        EXPECT_EQ(std::memcmp(&a.x[i], &b.x[i], sizeof(Vec2)), 0) << "grain " << i;
-        EXPECT_EQ(std::memcmp(&a.theta[i], &b.theta[i], sizeof(double)), 0) << "grain " << i;
-        EXPECT_EQ(std::memcmp(&a.size[i], &b.size[i], sizeof(double)), 0) << "grain " << i;
-    }
+    EXPECT_TRUE(test::same_trajectory(wide.sim.grains, baseline.sim.grains));
+    const std::vector<double>&sa = wide.sim.grains.size, &sb = baseline.sim.grains.size;
+    EXPECT_EQ(std::memcmp(sa.data(), sb.data(), sa.size() * sizeof(double)), 0);
     EXPECT_GT(most_certified, 20u); // the pile settled into certified contacts
     RecordProperty("most_certified", static_cast<int>(most_certified));
 }

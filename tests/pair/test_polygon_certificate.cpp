@@ -7,12 +7,12 @@
 // same comparison checks that path's forces too.
 #include "styles/pair/polygon_shadow.h"
 #include "support/Scene.h"
+#include "support/Trajectory.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
-#include <cstring>
 #include <memory>
 #include <random>
 
@@ -42,15 +42,6 @@ struct Pile : test::Scene {
     PolygonShadowPair& poly() { return dynamic_cast<PolygonShadowPair&>(*sim.pair); }
 };
 
-void expect_same_trajectory(const Grains& a, const Grains& b) {
-    ASSERT_EQ(a.count(), b.count());
-    for (std::size_t i = 0; i < a.count(); ++i) {
-        EXPECT_EQ(std::memcmp(&a.x[i], &b.x[i], sizeof(Vec2)), 0) << "grain " << i;
-        EXPECT_EQ(std::memcmp(&a.theta[i], &b.theta[i], sizeof(double)), 0) << "grain " << i;
-        EXPECT_EQ(std::memcmp(&a.omega[i], &b.omega[i], sizeof(double)), 0) << "grain " << i;
-    }
-}
-
 } // namespace
 
 TEST(PolygonShadowCertificate, TrajectoryIsTheFullSearchOneBitForBit) {
@@ -70,7 +61,7 @@ TEST(PolygonShadowCertificate, TrajectoryIsTheFullSearchOneBitForBit) {
         EXPECT_LE(with.poly().reference_certified_pairs(), with.poly().certified_pairs());
         most_reference = std::max(most_reference, with.poly().reference_certified_pairs());
     }
-    expect_same_trajectory(with.sim.grains, without.sim.grains);
+    EXPECT_TRUE(test::same_trajectory(with.sim.grains, without.sim.grains));
     EXPECT_GT(with.sim.neighbors.builds, 5); // the pile did move and rebuild
     // The settled pile: the contacting pairs run on certificates (springs count points; a pair
     // has one or two).
@@ -101,7 +92,7 @@ TEST(PolygonShadowCertificate, AVX2PairLoopIsTheBaselineOneBitForBit) {
         baseline.step(500);
         most_register_path = std::max(most_register_path, wide.poly().register_path_pairs());
     }
-    expect_same_trajectory(wide.sim.grains, baseline.sim.grains);
+    EXPECT_TRUE(test::same_trajectory(wide.sim.grains, baseline.sim.grains));
     EXPECT_GT(wide.sim.neighbors.builds, 5);
     EXPECT_GT(most_register_path, 20u);
 }

@@ -8,11 +8,11 @@
 // rebuilds and wall contacts, for the AVX2 kernels and the baseline ones.
 #include "styles/pair/polygon_shadow.h"
 #include "support/Scene.h"
+#include "support/Trajectory.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstring>
 #include <numeric>
 #include <random>
 #include <vector>
@@ -67,17 +67,13 @@ TEST_P(ChunkedRefresh, TrajectoryIsTheWholeRefreshOneBitForBit) {
         most_pairs = std::max(most_pairs, chunked.sim.neighbors.pair_count());
         most_contacts = std::max(most_contacts, chunked.poly().register_path_pairs());
     }
-    const Grains &a = chunked.sim.grains, &b = whole.sim.grains;
-    for (std::size_t i = 0; i < a.count(); ++i) {
-        ASSERT_EQ(std::memcmp(&a.x[i], &b.x[i], sizeof(Vec2)), 0) << "grain " << i;
-        ASSERT_EQ(std::memcmp(&a.theta[i], &b.theta[i], sizeof(double)), 0) << "grain " << i;
-        ASSERT_EQ(std::memcmp(&a.omega[i], &b.omega[i], sizeof(double)), 0) << "grain " << i;
-    }
+    ASSERT_TRUE(test::same_trajectory(chunked.sim.grains, whole.sim.grains));
     // The scene did what the comparison needs: many chunks of pairs, contacts through the
     // register path, rebuilds, and the heap settled on the floor.
     EXPECT_GT(most_pairs, 6u * 64u);
     EXPECT_GT(most_contacts, 100u);
     EXPECT_GT(chunked.sim.neighbors.builds, 5);
+    const Grains& a = chunked.sim.grains;
     double lowest = 1e300;
     for (std::size_t i = 0; i < a.count(); ++i) lowest = std::min(lowest, a.x[i].y);
     EXPECT_LT(lowest, 1.5);
