@@ -37,8 +37,11 @@ find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutio
 
 # Warnings for our own targets only; third-party headers come in as SYSTEM includes.
 add_library(granula_flags INTERFACE)
+# -Wno-psabi: GCC's note that a 32-byte vector is passed differently by code built with and
+# without AVX. The kernels compiled for AVX (gnu::target) pass such vectors (core/Lanes.h's
+# Lanes4) only to inline functions of their own file, so no call crosses the two conventions.
 target_compile_options(granula_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                                               -Wno-sign-conversion)
+                                               -Wno-sign-conversion -Wno-psabi)
 if(GRANULA_WERROR)
   target_compile_options(granula_flags INTERFACE -Werror)
 endif()

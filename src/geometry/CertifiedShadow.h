@@ -147,9 +147,11 @@ certified_contact(const double* bi, int ni, const double* bj, int nj, const Shad
         const Lanes ox = select(inside, broadcast(x_of(a)), broadcast(x_of(p)));
         const Lanes oy = select(inside, broadcast(y_of(a)), broadcast(y_of(p)));
         o.h = nx * (ox - vx) + ny * (oy - vy);
-        const Lanes half = 0.5 * o.h;
-        o.x = vx + half * nx;
-        o.y = vy + half * ny;
+        // v + (0.5 h) n as collide()'s emit, bit for bit: halving is exact, so (0.5 h) n and
+        // h (0.5 n) are the same rounding of the same product, and the second waits on h for
+        // one multiplication instead of two.
+        o.x = vx + o.h * (0.5 * nx);
+        o.y = vy + o.h * (0.5 * ny);
         // The reference edge's normal (inside) points from i to j when i holds the reference
         // edge; the incident edge's the other way round.
         const LaneMask flip = inside ^ ref_on_i;

@@ -645,17 +645,92 @@ PolygonShadowPair::pair_points(const PairArrays& a, const ShadowPoint* pts, int 
     return tally;
 }
 
-template <bool Friction, bool Record>
-[[gnu::always_inline]] inline bool
-PolygonShadowPair::certified_pair_points(const PairArrays& a, const PairContext& c,
-                                         const PairOwner& gi, const ContactEnds& e, int j,
-                                         std::size_t p, double spring_dt, LoopTally& tally) {
-    PolygonPairHistory::Record& rec = c.records[p];
-    const LaneMask penetrates = e.h > 0.0;
-    const bool lo_in = penetrates[0] != 0, hi_in = penetrates[1] != 0;
-    const int count = (lo_in ? 1 : 0) + (hi_in ? 1 : 0);
-    Lanes xi{0.0, 0.0};
+namespace {
+bool any_lane(LaneMask m) {
+    return (m[0] | m[1]) != 0;
+}
+bool any_lane(LaneMask4 m) {
+    return (m[0] | m[1] | m[2] | m[3]) != 0;
+}
+
+template <bool Friction, class V, class M>
+[[gnu::always_inline]] inline EndsLaw<V>
+ends_law(V x, V y, V nx, V ny, V h, M penetrates, V cix, V ciy, V cjx, V cjy, V vix, V viy, V vjx,
+         V vjy, V wi, V wj, V gn, V mu, V xi, const ContactLaw& law, double spring_dt) {
+    EndsLaw<V> o;
+    o.rix = x - cix;
+    o.riy = y - ciy;
+    o.rjx = x - cjx;
+    o.rjy = y - cjy;
+    // vrel = (vj + wj x rj) - (vi + wi x ri), w x r = (w (-r.y), w r.x). Written a - b for
+    // a + (-b) (IEEE's subtraction is that sum), and b (-c) as -(b c) (rounding is symmetric):
+    // the same bits as Vec2's, with no sign flip waiting on each term.
+    const V vx = (vjx - wj * o.rjy) - (vix - wi * o.riy);
+    const V vy = (vjy + wj * o.rjx) - (viy + wi * o.rix);
+    // contact_force_from_rates at each end: hdot = -vrel.n, vt = vrel.perp(n); k_n h + g_n hdot
+    // as k_n h - g_n (vrel.n), the same bits.
+    V fn = law.kn * h - gn * (vx * nx + vy * ny);
+    fn = select(fn < 0.0, V{}, fn);
+    V ft = V{};
+    M sliding = M{};
     if constexpr (Friction) {
+        const V vt = vx * -ny + vy * nx;
+        xi = xi + vt * spring_dt;
+        ft = -law.kt * xi;
+        const V cap = mu * fn;
+        // (An end that does not penetrate may exceed its cap of 0: it is left out here too, or
+        // the branch below would follow which ends penetrate.)
+        sliding = (abs(ft) > cap) & penetrates;
+        if (any_lane(sliding)) { // rare in a dense packing: predicted
+            const V capped = select(ft > 0.0, cap, -cap);
+            ft = select(sliding, capped, ft);
+            xi = select(sliding, -capped / law.kt, xi);
+        }
+    }
+    o.fn = fn;
+    o.ft = ft;
+    o.xi = xi;
+    o.sliding = sliding;
+    // F = fn n + ft perp(n); the torques cross(r, F) = r.x F.y - r.y F.x
+    o.Fx = fn * nx + ft * -ny;
+    o.Fy = fn * ny + ft * nx;
+    o.ti = o.rix * o.Fy - o.riy * o.Fx;
+    o.tj = o.rjx * o.Fy - o.rjy * o.Fx;
+    return o;
+}
+
+/// Pair k's lanes of a law over one pair (K = 0 of a Lanes law) or two (Lanes4).
+template <int K> EndsLaw<Lanes> pair_lanes(const EndsLaw<Lanes>& w) {
+    static_assert(K == 0);
+    return w;
+}
+template <int K> EndsLaw<Lanes> pair_lanes(const EndsLaw<Lanes4>& w) {
+    EndsLaw<Lanes> o;
+    o.rix = half<K>(w.rix);
+    o.riy = half<K>(w.riy);
+    o.rjx = half<K>(w.rjx);
+    o.rjy = half<K>(w.rjy);
+    o.fn = half<K>(w.fn);
+    o.ft = half<K>(w.ft);
+    o.xi = half<K>(w.xi);
+    o.Fx = half<K>(w.Fx);
+    o.Fy = half<K>(w.Fy);
+    o.ti = half<K>(w.ti);
+    o.tj = half<K>(w.tj);
+    o.sliding = half<K>(w.sliding);
+    return o;
+}
+} // namespace
+
+template <bool Friction>
+[[gnu::always_inline]] inline bool
+PolygonShadowPair::springs_in_order(const PolygonPairHistory::Record& rec, const ContactEnds& e,
+                                    Lanes& xi) {
+    xi = Lanes{0.0, 0.0};
+    if constexpr (Friction) {
+        const LaneMask penetrates = e.h > 0.0;
+        const bool lo_in = penetrates[0] != 0, hi_in = penetrates[1] != 0;
+        const int count = (lo_in ? 1 : 0) + (hi_in ? 1 : 0);
         // match_in_order's test: the penetrating points carry the inline springs' features, in
         // order (a spring that dies last is fine: the record keeps the first ones). One branch,
         // taken almost never, rather than one per term (count == 2 is random).
@@ -666,54 +741,28 @@ PolygonShadowPair::certified_pair_points(const PairArrays& a, const PairContext&
         // The high end's spring is the second when the low end penetrates, else the first.
         xi = lanes(rec.xi[0], rec.xi[lo_in ? 1 : 0]);
     }
-    // pair_points' arithmetic for both ends at once, lane by lane (the same operations as
-    // Vec2's on the same doubles, so the same forces bit for bit); an end that does not
-    // penetrate is computed too and then left out by masks, so that which ends penetrate costs
-    // no branch.
-    const int i = gi.index;
-    const ContactLaw& law = c.law;
-    const double mu = Friction ? pair_friction(c.grain_mu, i, j, law.mu, c.mu_override) : 0.0;
-    const double gn = c.damping[p];
-    const PairGrain& gj = c.grains[j];
-    const double rmin = std::min(gi.bound, gj.bound);
-    const double deep_h = 0.05 * rmin;
-    const double wi = gi.omega, wj = gj.omega;
-    const Lanes rix = e.x - x_of(gi.x), riy = e.y - y_of(gi.x);
-    const Lanes rjx = e.x - gj.x.x, rjy = e.y - gj.x.y;
-    // vrel = (vj + wj x rj) - (vi + wi x ri), w x r = (w (-r.y), w r.x)
-    const Lanes vx = (gj.v.x + wj * -rjy) - (x_of(gi.v) + wi * -riy);
-    const Lanes vy = (gj.v.y + wj * rjx) - (y_of(gi.v) + wi * rix);
-    // contact_force_from_rates at each end: hdot = -vrel.n, vt = vrel.perp(n)
-    const Lanes hdot = -(vx * e.nx + vy * e.ny);
-    Lanes fn = law.kn * e.h + gn * hdot;
-    fn = select(fn < 0.0, broadcast(0.0), fn);
-    Lanes ft{0.0, 0.0};
-    LaneMask sliding{0, 0};
-    if constexpr (Friction) {
-        const Lanes vt = vx * -e.ny + vy * e.nx;
-        xi = xi + vt * spring_dt;
-        ft = -law.kt * xi;
-        const Lanes cap = mu * fn;
-        // (An end that does not penetrate may exceed its cap of 0: it is left out here too, or
-        // the branch below would follow which ends penetrate.)
-        sliding = (abs(ft) > cap) & penetrates;
-        if (sliding[0] | sliding[1]) { // rare in a dense packing: predicted
-            const Lanes capped = select(ft > 0.0, cap, -cap);
-            ft = select(sliding, capped, ft);
-            xi = select(sliding, -capped / law.kt, xi);
-        }
-    }
-    // F = fn n + ft perp(n); the torques cross(r, F) = r.x F.y - r.y F.x
-    const Lanes Fx = fn * e.nx + ft * -e.ny, Fy = fn * e.ny + ft * e.nx;
-    const Lanes ti = rix * Fy - riy * Fx, tj = rjx * Fy - rjy * Fx;
+    return true;
+}
+
+template <bool Friction, bool Record>
+[[gnu::always_inline]] inline void
+PolygonShadowPair::write_pair(const PairArrays& a, const PairContext& c, const RegisterPair& q,
+                              const EndsLaw<Lanes>& w, LoopTally& tally) {
+    const ContactEnds& e = q.ends;
+    const PairOwner& gi = q.gi;
+    const int i = gi.index, j = q.j;
+    PolygonPairHistory::Record& rec = c.records[q.p];
+    const LaneMask penetrates = e.h > 0.0;
+    const bool lo_in = penetrates[0] != 0, hi_in = penetrates[1] != 0;
+    const int count = (lo_in ? 1 : 0) + (hi_in ? 1 : 0);
     // Accumulated end by end, low then high, as one update per point: an end left out adds -0
     // (to a sum that adds) or +0 (to one that subtracts), which changes no bit.
-    const Lanes sub_x = keep_or_plus_zero(penetrates, Fx),
-                sub_y = keep_or_plus_zero(penetrates, Fy);
-    const Lanes add_x = keep_or_minus_zero(penetrates, Fx),
-                add_y = keep_or_minus_zero(penetrates, Fy);
-    const Lanes sub_t = keep_or_plus_zero(penetrates, ti),
-                add_t = keep_or_minus_zero(penetrates, tj);
+    const Lanes sub_x = keep_or_plus_zero(penetrates, w.Fx),
+                sub_y = keep_or_plus_zero(penetrates, w.Fy);
+    const Lanes add_x = keep_or_minus_zero(penetrates, w.Fx),
+                add_y = keep_or_minus_zero(penetrates, w.Fy);
+    const Lanes sub_t = keep_or_plus_zero(penetrates, w.ti),
+                add_t = keep_or_minus_zero(penetrates, w.tj);
     PackedVec2 fi = load(a.f[i]);
     fi = (fi - pack(sub_x[0], sub_y[0])) - pack(sub_x[1], sub_y[1]);
     store(a.f[i], fi);
@@ -727,26 +776,72 @@ PolygonShadowPair::certified_pair_points(const PairArrays& a, const PairContext&
         // the first slot when the low end does not penetrate (a slot past the count is unread).
         // Body points: to_body, rotated by the grain's inverse rotation.
         const double cs = gi.cos, sn = -gi.sin;
-        const Lanes bx = cs * rix + -(sn * riy), by = cs * riy + sn * rix;
-        PolygonPairHistory::set_inline(rec, 0, e.id[0], xi[0], Vec2{bx[0], by[0]});
-        PolygonPairHistory::set_inline(rec, lo_in ? 1 : 0, e.id[1], xi[1], Vec2{bx[1], by[1]});
+        const Lanes bx = cs * w.rix + -(sn * w.riy), by = cs * w.riy + sn * w.rix;
+        PolygonPairHistory::set_inline(rec, 0, e.id[0], w.xi[0], Vec2{bx[0], by[0]});
+        PolygonPairHistory::set_inline(rec, lo_in ? 1 : 0, e.id[1], w.xi[1], Vec2{bx[1], by[1]});
         PolygonPairHistory::set_inline_count(rec, count);
         tally.springs += static_cast<std::size_t>(count);
     }
     // An end that does not penetrate has h <= 0 (or NaN): it raises neither the maximum nor
     // the deep count.
+    const double rmin = std::min(gi.bound, c.grains[j].bound);
+    const double deep_h = 0.05 * rmin;
     const double hmax = std::max(std::max(0.0, e.h[0]), e.h[1]);
     tally.overlap = std::max(tally.overlap, hmax / rmin);
     tally.deep += (e.h[0] > deep_h ? 1 : 0) + (e.h[1] > deep_h ? 1 : 0);
+    ++tally.register_path;
     if constexpr (Record) {
         const ContactType type = count == 2 ? ContactType::edge_edge : ContactType::corner_edge;
         for (int k = 0; k < 2; ++k)
             if (penetrates[k])
                 sim_.contacts.points.push_back(ContactPoint{
-                    i, j, e.id[k], Vec2{e.x[k], e.y[k]}, Vec2{e.nx[k], e.ny[k]}, e.h[k], fn[k],
-                    ft[k], type, static_cast<std::uint8_t>(count), sliding[k] != 0});
+                    i, j, e.id[k], Vec2{e.x[k], e.y[k]}, Vec2{e.nx[k], e.ny[k]}, e.h[k], w.fn[k],
+                    w.ft[k], type, static_cast<std::uint8_t>(count), w.sliding[k] != 0});
     }
-    return true;
+}
+
+template <bool Friction, bool Record>
+[[gnu::always_inline]] inline void
+PolygonShadowPair::certified_pair_points(const PairArrays& a, const PairContext& c,
+                                         const RegisterPair& q, Lanes xi, double spring_dt,
+                                         LoopTally& tally) {
+    const ContactEnds& e = q.ends;
+    const PairOwner& gi = q.gi;
+    const PairGrain& gj = c.grains[q.j];
+    const double mu =
+        Friction ? pair_friction(c.grain_mu, gi.index, q.j, c.law.mu, c.mu_override) : 0.0;
+    const EndsLaw<Lanes> w = ends_law<Friction>(
+        e.x, e.y, e.nx, e.ny, e.h, e.h > 0.0, broadcast(x_of(gi.x)), broadcast(y_of(gi.x)),
+        broadcast(gj.x.x), broadcast(gj.x.y), broadcast(x_of(gi.v)), broadcast(y_of(gi.v)),
+        broadcast(gj.v.x), broadcast(gj.v.y), broadcast(gi.omega), broadcast(gj.omega),
+        broadcast(c.damping[q.p]), broadcast(mu), xi, c.law, spring_dt);
+    write_pair<Friction, Record>(a, c, q, w, tally);
+}
+
+template <bool Friction, bool Record>
+[[gnu::always_inline]] inline void
+PolygonShadowPair::certified_pair_points(const PairArrays& a, const PairContext& c,
+                                         const RegisterPair& q, Lanes xi_q, const RegisterPair& r,
+                                         Lanes xi_r, double spring_dt, LoopTally& tally) {
+    const ContactEnds& e = q.ends;
+    const ContactEnds& f = r.ends;
+    const PairGrain& qj = c.grains[q.j];
+    const PairGrain& rj = c.grains[r.j];
+    const double mu_q =
+        Friction ? pair_friction(c.grain_mu, q.gi.index, q.j, c.law.mu, c.mu_override) : 0.0;
+    const double mu_r =
+        Friction ? pair_friction(c.grain_mu, r.gi.index, r.j, c.law.mu, c.mu_override) : 0.0;
+    const EndsLaw<Lanes4> w = ends_law<Friction>(
+        join(e.x, f.x), join(e.y, f.y), join(e.nx, f.nx), join(e.ny, f.ny), join(e.h, f.h),
+        join(e.h > 0.0, f.h > 0.0), spread(x_of(q.gi.x), x_of(r.gi.x)),
+        spread(y_of(q.gi.x), y_of(r.gi.x)), spread(qj.x.x, rj.x.x), spread(qj.x.y, rj.x.y),
+        spread(x_of(q.gi.v), x_of(r.gi.v)), spread(y_of(q.gi.v), y_of(r.gi.v)),
+        spread(qj.v.x, rj.v.x), spread(qj.v.y, rj.v.y), spread(q.gi.omega, r.gi.omega),
+        spread(qj.omega, rj.omega), spread(c.damping[q.p], c.damping[r.p]), spread(mu_q, mu_r),
+        join(xi_q, xi_r), c.law, spring_dt);
+    // In list order: the first pair's sums before the second's, as one pair at a time.
+    write_pair<Friction, Record>(a, c, q, pair_lanes<0>(w), tally);
+    write_pair<Friction, Record>(a, c, r, pair_lanes<1>(w), tally);
 }
 
 template <bool Friction, bool Record>
@@ -756,30 +851,32 @@ PolygonShadowPair::deep_pair_points(PairArrays a, const ShadowPoint* pts, int co
     return pair_points<Friction, Record, 0>(a, pts, count, i, j, p, gn, spring_dt);
 }
 
-template <bool Friction, bool Record>
-[[gnu::always_inline]] inline void
-PolygonShadowPair::pair_kernel(const PairArrays& a, const PairContext& c, int i, int p,
-                               double spring_dt, ShadowPoint* pts, LoopTally& row) {
+template <bool Friction>
+[[gnu::always_inline]] inline PolygonShadowPair::PairFront
+PolygonShadowPair::pair_front(const PairArrays& a, const PairContext& c, int p, RegisterPair& q) {
     // Grain i's padded block, which is all the register path reads of it (none for a polygon of
     // more than soa_width vertices: general_pair then sees its view). Read per pair, not per
     // row: a loop over rows would end each row on a branch as random as the row's length.
+    const int i = c.row[p];
     const PairGrain& own = c.grains[i];
     const int ni = own.vertices;
     const double* const bi = ni <= soa_width ? c.soa[i].value : nullptr;
-    const PairOwner gi{load(own.x), load(own.v), own.omega, a.cos[i], a.sin[i], own.bound, i};
+    q.gi = PairOwner{load(own.x), load(own.v), own.omega, a.cos[i], a.sin[i], own.bound, i};
     // (j's block and record were written by this chunk's refresh, just before: in cache, and a
     // prefetch of them, needed while the blocks were written all before the loop, saves
     // nothing now.)
     const int j = c.partner[p];
+    q.j = j;
+    q.p = p;
     const std::size_t slot = static_cast<std::size_t>(p);
-    const double reach = gi.bound + c.grains[j].bound + c.alert;
-    const PackedVec2 d = load(c.grains[j].x) - gi.x;
+    const double reach = q.gi.bound + c.grains[j].bound + c.alert;
+    const PackedVec2 d = load(c.grains[j].x) - q.gi.x;
     if (dot(d, d) >= reach * reach) {
         // The motion clocks bound separations of pairs within reach only.
         c.certificates[slot].drop();
         // A pair that returns without writing springs loses last step's (in place).
         if constexpr (Friction) PolygonPairHistory::clear_springs(c.records[slot]);
-        return;
+        return PairFront::done;
     }
     const int nj = c.grains[j].vertices;
     if (c.certify && bi != nullptr && nj <= soa_width) {
@@ -788,25 +885,44 @@ PolygonShadowPair::pair_kernel(const PairArrays& a, const PairContext& c, int i,
         if (still_separated(bi, ni, bj, nj, rec.shadow, c.alert)) {
             // No point: the pair's springs die, as general_pair's would.
             if constexpr (Friction) PolygonPairHistory::clear_springs(rec);
-            return;
+            return PairFront::done;
         }
         // A pair certified through (nearly every contacting pair of a dense packing): its
-        // points and their law in registers, with no search.
-        const auto law = [&](const ContactEnds& ends) __attribute__((always_inline)) {
-            return certified_pair_points<Friction, Record>(a, c, gi, ends, j, slot, spring_dt, row);
+        // points in registers, with no search.
+        const auto keep = [&](const ContactEnds& ends) __attribute__((always_inline)) {
+            q.ends = ends;
+            return true;
         };
         if (certified_contact(bi, ni, bj, nj, rec.shadow, c.certificates[slot], c.alert, c.mode,
-                              law)) {
-            ++row.register_path;
-            return;
-        }
+                              keep))
+            return PairFront::ends;
     }
-    // Else, or when its springs need matching, the general path, which finds state and record
-    // untouched.
-    const PairTally t = general_pair<Friction, Record>(a, i, j, slot, spring_dt, pts);
+    return PairFront::general;
+}
+
+template <bool Friction, bool Record>
+[[gnu::always_inline]] inline void
+PolygonShadowPair::pair_general(const PairArrays& a, const RegisterPair& q, double spring_dt,
+                                ShadowPoint* pts, LoopTally& row) {
+    // The general path, which finds state and record untouched.
+    const PairTally t = general_pair<Friction, Record>(
+        a, q.gi.index, q.j, static_cast<std::size_t>(q.p), spring_dt, pts);
     row.overlap = std::max(row.overlap, t.overlap);
     row.deep += t.deep;
     row.switches += t.switched ? 1 : 0;
+}
+
+template <bool Friction, bool Record>
+[[gnu::always_inline]] inline void
+PolygonShadowPair::pair_alone(const PairArrays& a, const PairContext& c, PairFront front,
+                              const RegisterPair& q, double spring_dt, ShadowPoint* pts,
+                              LoopTally& row) {
+    if (front == PairFront::done) return;
+    Lanes xi;
+    if (front == PairFront::ends && springs_in_order<Friction>(c.records[q.p], q.ends, xi))
+        certified_pair_points<Friction, Record>(a, c, q, xi, spring_dt, row);
+    else // not certified through, or its springs need matching
+        pair_general<Friction, Record>(a, q, spring_dt, pts, row);
 }
 
 template <bool Friction, bool Record>
@@ -841,7 +957,7 @@ PolygonShadowPair::all_pairs(const PairArrays& arrays, const PairContext& contex
         const char* const line_end =
             reinterpret_cast<const char*>(c.soa + std::max(next, refreshed));
         const char* pg = reinterpret_cast<const char*>(c.grains + refreshed);
-        for (int p = p0; p < p1; ++p) {
+        const auto ask = [&]() __attribute__((always_inline)) {
             if (line < line_end) {
                 __builtin_prefetch(line, 1);
                 __builtin_prefetch(line + 64, 1);
@@ -849,7 +965,42 @@ PolygonShadowPair::all_pairs(const PairArrays& arrays, const PairContext& contex
                 line += 128;
                 pg += 32;
             }
-            pair_kernel<Friction, Record>(a, c, c.row[p], p, spring_dt, pts, tally);
+        };
+        // Two pairs at a time when both are certified through: their fronts one after the
+        // other, then their laws in the four lanes of one vector, so that the two laws' chains
+        // of dependences run side by side. The pairs between them that write nothing (beyond
+        // reach, still separated) do not part them; any other pair goes alone, in list order,
+        // so that every grain's sums are those of one pair at a time.
+        int p = p0;
+        while (p < p1) {
+            ask();
+            RegisterPair q;
+            const PairFront fq = pair_front<Friction>(a, c, p++, q);
+            Lanes xi_q;
+            if (fq != PairFront::ends ||
+                !springs_in_order<Friction>(c.records[q.p], q.ends, xi_q)) {
+                pair_alone<Friction, Record>(a, c, fq, q, spring_dt, pts, tally);
+                continue;
+            }
+            bool written = false;
+            while (p < p1) {
+                ask();
+                RegisterPair r;
+                const PairFront fr = pair_front<Friction>(a, c, p++, r);
+                if (fr == PairFront::done) continue;
+                Lanes xi_r;
+                if (fr == PairFront::ends &&
+                    springs_in_order<Friction>(c.records[r.p], r.ends, xi_r)) {
+                    certified_pair_points<Friction, Record>(a, c, q, xi_q, r, xi_r, spring_dt,
+                                                            tally);
+                } else {
+                    certified_pair_points<Friction, Record>(a, c, q, xi_q, spring_dt, tally);
+                    pair_general<Friction, Record>(a, r, spring_dt, pts, tally);
+                }
+                written = true;
+                break;
+            }
+            if (!written) certified_pair_points<Friction, Record>(a, c, q, xi_q, spring_dt, tally);
         }
     }
     refreshed_ = refreshed;

@@ -48,13 +48,16 @@
 // rotation.
 // Pair loop: one pass over the neighbour pairs in list order (rows; rows_avx2, the same loop
 // compiled for AVX2, when the CPU has it); a pair still separated along its cached axis costs
-// one edge; a pair certified through takes the register path (CertifiedShadow.h: both ends and
-// their law in the two lanes of one vector, with no branch on which of them penetrates, and no
-// search); the others the general path (general_pair: collide() and pair_points), out of line.
-// The same forces bit for bit either way.
+// one edge; a pair certified through takes the register path (CertifiedShadow.h: both ends in
+// the two lanes of one vector, with no branch on which of them penetrates, and no search), and
+// waits for the next such pair, past the pairs that write nothing, so that the two pairs' laws
+// run in the four lanes of one vector (ends_law): their chains of dependences side by side, the
+// sums written pair by pair in list order; the others take the general path (general_pair:
+// collide() and pair_points), out of line. The same forces bit for bit either way.
 #include "api/Style.h"
 #include "contact/ContactHistory.h"
 #include "contact/PairCoefficients.h"
+#include "core/Lanes.h"
 #include "core/PackedVec2.h"
 #include "geometry/CertifiedShadow.h"
 #include "geometry/ShadowOverlap.h"
@@ -64,6 +67,16 @@
 #include <vector>
 
 namespace granula {
+
+/// The law at the ends of one pair certified through (V = Lanes) or of two (V = Lanes4, a pair
+/// per two lanes), lane by lane: pair_points's arithmetic on the same doubles, so the same
+/// forces bit for bit whatever the width (pair_style polygon/shadow's register path).
+template <class V> struct EndsLaw {
+    V rix, riy, rjx, rjy; ///< lever arms from i's and j's centres
+    V fn, ft, xi;         ///< forces along n and perp(n), the springs after the step
+    V Fx, Fy, ti, tj;     ///< the force on j; the torques of F about i's and j's centres
+    decltype(V{} > V{}) sliding;
+};
 
 /// The body-frame edges of a shape of soa_width vertices (hexagons), laid out as the first
 /// 5 soa_width doubles of a grain's padded block, so that the refresh writes a block with loops
@@ -192,15 +205,36 @@ private:
         double alert;
     };
     template <bool Friction, bool Record> void compute_grains(double spring_dt);
-    /// Neighbour pair p of grain i: the reach test, the still-separated test and the path of a
-    /// pair certified through (certified_contact, certified_pair_points) in registers,
-    /// general_pair for the others; adds to tally. a, c and tally are the caller's locals
-    /// (all_pairs copies the style's arrays once).
+    /// How far the register path took a neighbour pair: done (beyond reach or still separated:
+    /// its springs cleared), its ends computed (certified through), or the general path's.
+    enum class PairFront { done, ends, general };
+    /// A neighbour pair as the register path holds it between its front and its law.
+    struct RegisterPair {
+        PairOwner gi;
+        ContactEnds ends; ///< when the front answered PairFront::ends
+        int j = 0, p = 0;
+    };
+    /// Neighbour pair p: the reach test, the still-separated test and, for a pair certified
+    /// through, its ends (certified_contact), in q. a and c are the caller's locals (all_pairs
+    /// copies the style's arrays once).
+    template <bool Friction>
+    [[gnu::always_inline]] PairFront pair_front(const PairArrays& a, const PairContext& c, int p,
+                                                RegisterPair& q);
+    /// Whether last step's springs of the pair are its penetrating ends' in order
+    /// (match_in_order's common answer), and then their elongations, in xi.
+    template <bool Friction>
+    [[gnu::always_inline]] static bool springs_in_order(const PolygonPairHistory::Record& rec,
+                                                        const ContactEnds& e, Lanes& xi);
+    /// A pair whose front answered `front`, alone: its law in registers, or the general path.
     template <bool Friction, bool Record>
-    [[gnu::always_inline]] void pair_kernel(const PairArrays& a, const PairContext& c, int i, int p,
-                                            double spring_dt, ShadowPoint* pts, LoopTally& tally);
+    [[gnu::always_inline]] void pair_alone(const PairArrays& a, const PairContext& c,
+                                           PairFront front, const RegisterPair& q, double spring_dt,
+                                           ShadowPoint* pts, LoopTally& row);
+    template <bool Friction, bool Record>
+    [[gnu::always_inline]] void pair_general(const PairArrays& a, const RegisterPair& q,
+                                             double spring_dt, ShadowPoint* pts, LoopTally& row);
     /// Every neighbour pair in list order: the pair loop's out-of-line function (its registers
-    /// are its own), with the pair kernel inlined.
+    /// are its own), with the register path inlined.
     template <bool Friction, bool Record>
     LoopTally rows(const PairArrays& a, const PairContext& context, double spring_dt,
                    ShadowPoint* pts);
@@ -222,13 +256,21 @@ private:
     template <bool Friction, bool Record, int Points>
     PairTally pair_points(const PairArrays& a, const ShadowPoint* pts, int count, int i, int j,
                           std::size_t p, double gn, double spring_dt);
-    /// The law at the ends of a pair certified through (certified_contact), when last step's
-    /// springs of the pair are its points' in order (match_in_order's common answer). False,
-    /// with nothing written, when they are not: the general path then runs for the pair.
+    /// The law at the ends of a pair certified through whose springs are in order
+    /// (springs_in_order, xi), written to the grains and the record.
     template <bool Friction, bool Record>
-    bool certified_pair_points(const PairArrays& a, const PairContext& c, const PairOwner& gi,
-                               const ContactEnds& ends, int j, std::size_t p, double spring_dt,
+    void certified_pair_points(const PairArrays& a, const PairContext& c, const RegisterPair& q,
+                               Lanes xi, double spring_dt, LoopTally& tally);
+    /// The same for two such pairs at once (their laws in the four lanes of one vector), q's
+    /// sums written before r's.
+    template <bool Friction, bool Record>
+    void certified_pair_points(const PairArrays& a, const PairContext& c, const RegisterPair& q,
+                               Lanes xi_q, const RegisterPair& r, Lanes xi_r, double spring_dt,
                                LoopTally& tally);
+    /// A pair's law, lanes computed, written: the grains' sums, the springs, the tally.
+    template <bool Friction, bool Record>
+    void write_pair(const PairArrays& a, const PairContext& c, const RegisterPair& q,
+                    const EndsLaw<Lanes>& w, LoopTally& tally);
     template <bool Friction, bool Record>
     PairTally deep_pair_points(PairArrays a, const ShadowPoint* pts, int count, int i, int j,
                                std::size_t p, double gn, double spring_dt);

@@ -114,3 +114,48 @@ TEST(Select, PickIsTheConditionalForIntegersAndPointers) {
         ASSERT_EQ(pick(c, a, b), c ? a : b);
     }
 }
+
+// Lanes4 (two pairs' ends side by side, the two-pair law of pair_style polygon/shadow): join,
+// spread and half move lanes without changing their bits, and the arithmetic, select and abs
+// are the scalar operations lane by lane, as for Lanes.
+TEST(Lanes, FourLanesAreTwoPairsOfLanesSideBySide) {
+    std::mt19937_64 rng(20261221);
+    for (int trial = 0; trial < 20000; ++trial) {
+        const Operands a = draw_lanes(rng), b = draw_lanes(rng), c = draw_lanes(rng),
+                       d = draw_lanes(rng);
+        const Lanes4 x = join(a.both, b.both), y = join(c.both, d.both);
+        ASSERT_TRUE(same_bits(half<0>(x), a.lane0, a.lane1)) << trial;
+        ASSERT_TRUE(same_bits(half<1>(x), b.lane0, b.lane1)) << trial;
+        const double s = draw(rng), t = draw(rng);
+        const Lanes4 st = spread(s, t);
+        ASSERT_TRUE(same_bits(half<0>(st), s, s)) << trial;
+        ASSERT_TRUE(same_bits(half<1>(st), t, t)) << trial;
+        // Each operation on four lanes, split: the two-lane operation on each pair's lanes.
+        ASSERT_TRUE(
+            same_bits(half<0>(x * y + st), (a.both * c.both + s)[0], (a.both * c.both + s)[1]))
+            << trial;
+        ASSERT_TRUE(
+            same_bits(half<1>(x * y + st), (b.both * d.both + t)[0], (b.both * d.both + t)[1]))
+            << trial;
+        ASSERT_TRUE(
+            same_bits(half<1>(x / y - x), b.lane0 / d.lane0 - b.lane0, b.lane1 / d.lane1 - b.lane1))
+            << trial;
+        ASSERT_TRUE(same_bits(half<0>(abs(x)), std::abs(a.lane0), std::abs(a.lane1))) << trial;
+        ASSERT_TRUE(same_bits(half<1>(abs(x)), std::abs(b.lane0), std::abs(b.lane1))) << trial;
+        const LaneMask4 less = x < y;
+        const LaneMask lo = half<0>(less), hi = half<1>(less);
+        ASSERT_EQ(lo[0] != 0, a.lane0 < c.lane0) << trial;
+        ASSERT_EQ(lo[1] != 0, a.lane1 < c.lane1) << trial;
+        ASSERT_EQ(hi[0] != 0, b.lane0 < d.lane0) << trial;
+        ASSERT_EQ(hi[1] != 0, b.lane1 < d.lane1) << trial;
+        const Lanes4 chosen = select(less, x, y);
+        ASSERT_TRUE(
+            same_bits(half<0>(chosen), lo[0] ? a.lane0 : c.lane0, lo[1] ? a.lane1 : c.lane1))
+            << trial;
+        ASSERT_TRUE(
+            same_bits(half<1>(chosen), hi[0] ? b.lane0 : d.lane0, hi[1] ? b.lane1 : d.lane1))
+            << trial;
+        const LaneMask4 masks = join(a.both > 0.0, b.both > 0.0);
+        ASSERT_EQ(half<1>(masks)[1] != 0, b.lane1 > 0.0) << trial;
+    }
+}
