@@ -699,26 +699,11 @@ ends_law(V x, V y, V nx, V ny, V h, M penetrates, V cix, V ciy, V cjx, V cjy, V 
     return o;
 }
 
-/// Pair k's lanes of a law over one pair (K = 0 of a Lanes law) or two (Lanes4).
-template <int K> EndsLaw<Lanes> pair_lanes(const EndsLaw<Lanes>& w) {
-    static_assert(K == 0);
-    return w;
-}
+/// Pair k's lanes (0: lanes 0-1, 1: lanes 2-3) of a law over two pairs.
 template <int K> EndsLaw<Lanes> pair_lanes(const EndsLaw<Lanes4>& w) {
-    EndsLaw<Lanes> o;
-    o.rix = half<K>(w.rix);
-    o.riy = half<K>(w.riy);
-    o.rjx = half<K>(w.rjx);
-    o.rjy = half<K>(w.rjy);
-    o.fn = half<K>(w.fn);
-    o.ft = half<K>(w.ft);
-    o.xi = half<K>(w.xi);
-    o.Fx = half<K>(w.Fx);
-    o.Fy = half<K>(w.Fy);
-    o.ti = half<K>(w.ti);
-    o.tj = half<K>(w.tj);
-    o.sliding = half<K>(w.sliding);
-    return o;
+    return {half<K>(w.rix), half<K>(w.riy), half<K>(w.rjx), half<K>(w.rjy),
+            half<K>(w.fn),  half<K>(w.ft),  half<K>(w.xi),  half<K>(w.Fx),
+            half<K>(w.Fy),  half<K>(w.ti),  half<K>(w.tj),  half<K>(w.sliding)};
 }
 } // namespace
 
