@@ -6,6 +6,7 @@
 #include "core/Parse.h"
 #include "input/Expression.h"
 #include "input/Interpreter.h"
+#include "output/AtomicFile.h"
 #include "output/Output.h"
 
 #include <cerrno>
@@ -116,6 +117,8 @@ void print_command(Interpreter& in, const Args& args) {
             throw InputError("Illegal print command: keyword '" + key + "' needs a value");
         const std::string& value = args[k + 1];
         if (key == "file" || key == "append") {
+            if (const std::string error = make_parent_directories(value); !error.empty())
+                throw InputError("Cannot open print file '" + value + "': " + error);
             file = std::make_unique<std::ofstream>(value,
                                                    key == "file" ? std::ios::trunc : std::ios::app);
             if (!*file)

@@ -9,13 +9,18 @@
 
 namespace granula {
 
+std::string make_parent_directories(const std::filesystem::path& file) {
+    const auto dir = file.parent_path();
+    if (dir.empty()) return "";
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    return ec ? "cannot create directory '" + dir.string() + "': " + ec.message() : "";
+}
+
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
     const auto dir = target_.parent_path();
-    if (!dir.empty()) {
-        std::error_code ec;
-        std::filesystem::create_directories(dir, ec);
-        if (ec) throw RunError("Cannot create directory '" + dir.string() + "': " + ec.message());
-    }
+    if (const std::string error = make_parent_directories(target_); !error.empty())
+        throw RunError("Cannot write '" + target_.string() + "': " + error);
     std::string name(1, '.'); // built in place: gcc 12 warns falsely on "." + string
     name += target_.filename().string();
     name += ".tmp";

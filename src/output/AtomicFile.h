@@ -4,9 +4,14 @@
 // target only once it is complete. rename(2) within one file system is atomic, so a reader (or a
 // run killed mid-way) sees either the previous complete file or the new complete one.
 #include <filesystem>
+#include <string>
 #include <string_view>
 
 namespace granula {
+
+/// Creates the directories above `file` that do not exist yet, so that every output file of a
+/// deck (log, time series, dumps) can name a folder of its own. Returns "" or the system's reason.
+std::string make_parent_directories(const std::filesystem::path& file);
 
 class AtomicFile {
 public:

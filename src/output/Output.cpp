@@ -1,6 +1,10 @@
 #include "output/Output.h"
 
 #include "core/Error.h"
+#include "output/AtomicFile.h"
+
+#include <cerrno>
+#include <cstring>
 
 namespace granula {
 
@@ -25,8 +29,10 @@ void Output::set_log(const std::string& path, bool append) {
     if (log_) log_->flush();
     log_.reset();
     if (path == "none") return;
+    if (const std::string error = make_parent_directories(path); !error.empty())
+        throw InputError("Cannot open logfile '" + path + "': " + error);
     auto file = std::make_unique<std::ofstream>(path, append ? std::ios::app : std::ios::trunc);
-    if (!*file) throw InputError("Cannot open logfile '" + path + "'");
+    if (!*file) throw InputError("Cannot open logfile '" + path + "': " + std::strerror(errno));
     log_ = std::move(file);
 }
 

@@ -20,9 +20,11 @@
 // output, as in LAMMPS.
 // Cost: the values' own cost on each sample step; nothing on the other steps.
 #include "api/Style.h"
+#include "output/AtomicFile.h"
 #include "run/Simulation.h"
 
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <memory>
 
@@ -316,8 +318,12 @@ private:
     }
 
     void open(const std::string& name) {
+        if (const std::string error = make_parent_directories(name); !error.empty())
+            throw InputError("Cannot open fix ave/time file '" + name + "': " + error);
         file_.reset(std::fopen(name.c_str(), "w"));
-        if (!file_) throw InputError("Cannot open fix ave/time file '" + name + "' for writing");
+        if (!file_)
+            throw InputError("Cannot open fix ave/time file '" + name +
+                             "' for writing: " + std::strerror(errno));
         std::FILE* f = file_.get();
         std::fprintf(f, "%s\n",
                      title_[0].empty() ? ("# Time-averaged data for fix " + id_).c_str()

@@ -13,7 +13,7 @@
 // (height H0, width W0):
 //     eps1 = (H0 - H) / H0,   eps3 = (W0 - W) / W0,   eps_v = eps1 + eps3
 // Stresses: sigma1 = mean stress of ylo and yhi, sigma3 = mean stress of xlo and xhi [N/m].
-// Output: f_ID = eps1; f_ID[1..5] = eps1 eps3 eps_v sigma1 sigma3.
+// Output: f_ID = eps1; f_ID[1..6] = eps1 eps3 eps_v sigma1 sigma3 EDOT.
 // S: a number [N/m] or v_name; gain G (default 0.5), vmax V [m/s] of the lateral walls
 // (default 1e-4 <d> sqrt(k_n / <m>)). Deleting the fix stops the four walls.
 #include "core/Binary.h"
@@ -113,7 +113,7 @@ public:
     }
 
     std::optional<double> scalar() override { return eps1(); }
-    std::size_t vector_size() const override { return 5; }
+    std::size_t vector_size() const override { return 6; }
     double vector(std::size_t i) override {
         const Box& b = sim_.box;
         switch (i) {
@@ -127,6 +127,8 @@ public:
             return 0.5 * (b.stress(ylo) + b.stress(yhi));
         case 4:
             return 0.5 * (b.stress(xlo) + b.stress(xhi));
+        case 5:
+            return edot_; // 0 until the first run's init when given as `inertial`
         default:
             return 0.0;
         }

@@ -144,7 +144,8 @@ TEST(FixAveTime, BadInputIsNamed) {
     fails("fix x all ave/time 1 1 10 c_xi[7]", "range");
     fails("fix x all ave/time 1 1 10 v_nothing", "nothing");
     fails("fix x all ave/time 1 1 10 v_a mode vector", "v_a");
-    fails("fix x all ave/time 1 1 10 v_a file /nonexistent/dir/f.txt", "/nonexistent/dir/f.txt");
+    // /dev/null is a file: no directory can be made under it (root makes any other missing one)
+    fails("fix x all ave/time 1 1 10 v_a file /dev/null/dir/f.txt", "/dev/null/dir/f.txt");
 }
 
 } // namespace
