@@ -32,6 +32,9 @@ if(NOT LIBDEFLATE_FOUND)
                       "Install it with tools/setup (Debian package libdeflate-dev).")
 endif()
 # IOCore: dump vtk's compressor derives from its vtkZLibDataCompressor.
+# compute s2's Delaunay triangulation (exact predicates). Header-only; Debian's config links GMP
+# and MPFR, the exact number types behind the predicates.
+find_package(CGAL 5 REQUIRED)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel IOCore
              IOXML FiltersCore FiltersGeometry)
 
@@ -73,17 +76,20 @@ target_link_libraries(granula_vtk PUBLIC granula_core ${VTK_LIBRARIES} PkgConfig
 set_target_properties(granula_vtk PROPERTIES NO_SYSTEM_FROM_IMPORTED OFF)
 
 # Styles register themselves from their own files. They are an OBJECT library so that the linker
-# never drops a registration: every object goes into every executable that uses them.
+# never drops a registration: every object goes into every executable that links it (linked
+# directly, an OBJECT library's objects are part of the executable, and its usage requirements,
+# CGAL's libraries among them, come along).
 file(GLOB_RECURSE GRANULA_STYLE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/styles/*.cpp)
 add_library(granula_styles OBJECT ${GRANULA_STYLE_SOURCES})
-target_link_libraries(granula_styles PUBLIC granula_core granula_vtk ${VTK_LIBRARIES} Threads::Threads)
+target_link_libraries(granula_styles PUBLIC granula_core granula_vtk ${VTK_LIBRARIES} Threads::Threads
+                                            CGAL::CGAL)
 set_target_properties(granula_styles PROPERTIES NO_SYSTEM_FROM_IMPORTED OFF)
 # The list of style files, so a test can check that each one registered a name.
 string(REPLACE ";" "\n" GRANULA_STYLE_LIST "${GRANULA_STYLE_SOURCES}")
 file(WRITE ${PROJECT_BINARY_DIR}/style_files.txt "${GRANULA_STYLE_LIST}\n")
 
-add_executable(granula ${PROJECT_SOURCE_DIR}/src/main.cpp $<TARGET_OBJECTS:granula_styles>)
-target_link_libraries(granula PRIVATE granula_core granula_vtk ${VTK_LIBRARIES})
+add_executable(granula ${PROJECT_SOURCE_DIR}/src/main.cpp)
+target_link_libraries(granula PRIVATE granula_styles granula_core granula_vtk ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS granula_styles granula MODULES ${VTK_LIBRARIES})
 
 if(GRANULA_TESTS)
@@ -92,6 +98,6 @@ if(GRANULA_TESTS)
 endif()
 
 # Benchmark driver (tools/bench): not a test; see doc/validation/benchmark.md.
-add_executable(granula_bench tools/bench/granula_bench.cpp $<TARGET_OBJECTS:granula_styles>)
-target_link_libraries(granula_bench PRIVATE granula_core granula_vtk ${VTK_LIBRARIES})
+add_executable(granula_bench tools/bench/granula_bench.cpp)
+target_link_libraries(granula_bench PRIVATE granula_styles granula_core granula_vtk ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS granula_bench MODULES ${VTK_LIBRARIES})

@@ -5,8 +5,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 file(GLOB_RECURSE GRANULA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(granula_tests ${GRANULA_TEST_SOURCES} $<TARGET_OBJECTS:granula_styles>)
-target_link_libraries(granula_tests PRIVATE granula_core granula_vtk GTest::gtest_main ${VTK_LIBRARIES})
+add_executable(granula_tests ${GRANULA_TEST_SOURCES})
+target_link_libraries(granula_tests PRIVATE granula_styles granula_core granula_vtk GTest::gtest_main ${VTK_LIBRARIES})
 target_include_directories(granula_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(
   granula_tests PRIVATE GRANULA_BINARY="$<TARGET_FILE:granula>"

@@ -5,22 +5,60 @@
 #include "core/Binary.h"
 #include "run/Simulation.h"
 
-#include <vtkCellArray.h>
-#include <vtkDelaunay2D.h>
-#include <vtkIdList.h>
-#include <vtkNew.h>
-#include <vtkPoints.h>
-#include <vtkPolyData.h>
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_data_structure_2.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <utility>
 
 namespace granula {
+
+namespace {
+
+// Exact predicates: the orientation and in-circle tests never err, so the triangulation is the
+// complete Delaunay triangulation of the convex hull, thin boundary triangles included.
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<int, Kernel>; // reference row
+using FaceBase = CGAL::Triangulation_face_base_with_info_2<int, Kernel>;     // candidate index
+using Delaunay =
+    CGAL::Delaunay_triangulation_2<Kernel,
+                                   CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>>;
+
+/// Smallest interior angle of the triangle abc, in degrees.
+double smallest_angle(Vec2 a, Vec2 b, Vec2 c) {
+    const auto angle = [](Vec2 apex, Vec2 p, Vec2 q) {
+        const Vec2 u = p - apex, v = q - apex;
+        return std::atan2(std::abs(cross(u, v)), dot(u, v));
+    };
+    return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)}) * 180.0 / std::numbers::pi;
+}
+
+} // namespace
 
 S2Compute::S2Compute(Simulation& sim, const std::string& id, const std::string& group,
                      const Args& args)
     : Compute(sim, id, group), bit_(sim.groups.bit(group)) {
-    if (!args.empty()) unknown_keyword(args[0], "compute s2", "(none)");
+    for (std::size_t k = 0; k < args.size(); k += 2) {
+        if (args[k] != "triangles") unknown_keyword(args[k], "compute s2", "triangles");
+        if (k + 1 >= args.size())
+            throw InputError("compute s2 " + id +
+                             ": keyword 'triangles' needs a value (full or "
+                             "interior)");
+        const std::string& value = args[k + 1];
+        if (value == "full")
+            rule_ = Rule::full;
+        else if (value == "interior")
+            rule_ = Rule::interior;
+        else
+            throw InputError("compute s2 " + id + ": unknown value '" + value +
+                             "' of keyword 'triangles' (valid: full, interior)");
+    }
     take_reference();
 }
 
@@ -53,10 +91,19 @@ void S2Compute::take_reference() {
     inverse_.clear();
     computed_ = -1;
     have_reference_ = !tags_.empty();
-    if (have_reference_) triangulate();
+    if (have_reference_) {
+        triangulate();
+        sim_.out.both(fmt::format(
+            "compute s2 {}: {} Delaunay triangles of {} centres, {} kept (triangles {}), {} "
+            "excluded; smallest kept angle {:.3g} deg\n",
+            id_, triangles_.size() + excluded_, reference_.size(), triangles_.size(),
+            rule_ == Rule::full ? "full" : "interior", excluded_, smallest_kept_));
+    }
 }
 
 void S2Compute::triangulate() {
+    excluded_ = 0;
+    smallest_kept_ = 0.0;
     if (reference_.size() < 3) return;
     double xlo = reference_[0].x, xhi = xlo, ylo = reference_[0].y, yhi = ylo;
     for (const Vec2& p : reference_) {
@@ -65,31 +112,71 @@ void S2Compute::triangulate() {
         ylo = std::min(ylo, p.y);
         yhi = std::max(yhi, p.y);
     }
-    vtkNew<vtkPoints> points;
-    points->SetDataTypeToDouble();
-    points->SetNumberOfPoints(static_cast<vtkIdType>(reference_.size()));
+    std::vector<std::pair<Kernel::Point_2, int>> points;
+    points.reserve(reference_.size());
     for (std::size_t k = 0; k < reference_.size(); ++k)
-        points->SetPoint(static_cast<vtkIdType>(k), reference_[k].x, reference_[k].y, 0.0);
-    vtkNew<vtkPolyData> input;
-    input->SetPoints(points);
-    vtkNew<vtkDelaunay2D> delaunay;
-    delaunay->SetInputData(input);
-    delaunay->SetTolerance(1e-12); // keep every centre: grains are never that close
-    delaunay->Update();
-    vtkPolyData* mesh = delaunay->GetOutput();
-    vtkCellArray* polys = mesh->GetPolys();
+        points.emplace_back(Kernel::Point_2(reference_[k].x, reference_[k].y), static_cast<int>(k));
+    Delaunay dt;
+    dt.insert(points.begin(), points.end()); // coincident centres: the first one is kept
+    if (dt.dimension() < 2) {                // all centres on one line: no triangle
+        excluded_ = 0;
+        return;
+    }
+    // Every finite face, numbered; infinite faces get -1 (they stand for the outside).
+    for (auto f = dt.all_faces_begin(); f != dt.all_faces_end(); ++f) f->info() = -1;
+    struct Candidate {
+        std::array<int, 3> corners;
+        std::array<int, 3> neighbours; // across the edge opposite each corner; -1: outside
+        double det, angle;
+        bool kept;
+    };
+    std::vector<Candidate> faces;
+    for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f)
+        f->info() = static_cast<int>(faces.size()), faces.emplace_back();
     // Collinear corners: no strain can be measured on them (the edge matrix is singular).
     const double tiny = 1e-12 * (xhi - xlo) * (yhi - ylo);
-    vtkNew<vtkIdList> cell;
-    polys->InitTraversal();
-    while (polys->GetNextCell(cell)) {
-        if (cell->GetNumberOfIds() != 3) continue;
-        std::array<int, 3> t{static_cast<int>(cell->GetId(0)), static_cast<int>(cell->GetId(1)),
-                             static_cast<int>(cell->GetId(2))};
+    for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) {
+        Candidate& c = faces[f->info()];
+        for (int i = 0; i < 3; ++i) {
+            c.corners[i] = f->vertex(i)->info();
+            c.neighbours[i] = f->neighbor(i)->info();
+        }
+        const Vec2 p0 = reference_[c.corners[0]], p1 = reference_[c.corners[1]],
+                   p2 = reference_[c.corners[2]];
+        c.det = cross(p1 - p0, p2 - p0);
+        c.angle = smallest_angle(p0, p1, p2);
+        c.kept = std::abs(c.det) > tiny;
+    }
+    if (rule_ == Rule::interior) {
+        // Peel the boundary slivers: a kept face with an edge on the outside of the kept set and
+        // a smallest angle below the limit goes, which puts its neighbours on the boundary.
+        std::vector<int> queue;
+        for (std::size_t k = 0; k < faces.size(); ++k)
+            for (int n : faces[k].neighbours)
+                if (faces[k].kept && (n < 0 || !faces[n].kept)) {
+                    queue.push_back(static_cast<int>(k));
+                    break;
+                }
+        while (!queue.empty()) {
+            Candidate& c = faces[queue.back()];
+            queue.pop_back();
+            if (!c.kept || c.angle >= sliver_angle) continue;
+            c.kept = false;
+            for (int n : c.neighbours)
+                if (n >= 0 && faces[n].kept) queue.push_back(n);
+        }
+    }
+    smallest_kept_ = 180.0;
+    for (const Candidate& c : faces) {
+        if (!c.kept) {
+            ++excluded_;
+            continue;
+        }
+        smallest_kept_ = std::min(smallest_kept_, c.angle);
+        std::array<int, 3> t = c.corners;
         const Vec2 a = reference_[t[1]] - reference_[t[0]];
         const Vec2 b = reference_[t[2]] - reference_[t[0]];
-        const double det = cross(a, b);
-        if (std::abs(det) <= tiny) continue;
+        const double det = c.det;
         if (det < 0) { // counter-clockwise, for dumps that draw them
             std::swap(t[1], t[2]);
             inverse_.push_back({a.y / -det, -a.x / -det, -b.y / -det, b.x / -det});
@@ -98,6 +185,7 @@ void S2Compute::triangulate() {
         }
         triangles_.push_back(t);
     }
+    if (triangles_.empty()) smallest_kept_ = 0.0;
 }
 
 const std::vector<Vec2>& S2Compute::current_positions() {
@@ -167,7 +255,7 @@ double S2Compute::compute_scalar() {
 
 void S2Compute::compute_vector(std::vector<double>& out) {
     update();
-    out = {s2_, static_cast<double>(triangles_.size()), mean_};
+    out = {s2_, static_cast<double>(triangles_.size()), mean_, static_cast<double>(excluded_)};
 }
 
 void S2Compute::write_state(BinaryWriter& out) const {

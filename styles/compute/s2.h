@@ -1,10 +1,15 @@
 #pragma once
-// compute ID group s2
+// compute ID group s2 [triangles full|interior]
 // compute_modify ID reference            (re-takes the reference state now)
 //
 // The shear-localisation indicator S2 of the study (MODEL.md "Observables"; Szarf et al. 2011,
-// after Combe & Richefeu): the grain centres of the group are triangulated (Delaunay, VTK's
-// vtkDelaunay2D) in a reference state; each triangle T gets the displacement gradient
+// after Combe & Richefeu): the grain centres of the group are triangulated (the complete Delaunay
+// triangulation of their convex hull, CGAL's, exact predicates) in a reference state. Triangles
+// counted: `full` every one of nonzero reference area; `interior` (default) those minus the
+// boundary slivers, peeled from the hull inwards: a triangle with an edge on the boundary of the
+// remaining set and a smallest angle below sliver_angle (10 degrees) goes, exposing its
+// neighbours in turn (doc/styles/compute/s2.md: why, and the counts on a study sample).
+// Each triangle T counted gets the displacement gradient
 // G = [du1 du2] [dX1 dX2]^-1 of its corners between the reference and the current state (dX: its
 // reference edges from corner 0, du: the displacement differences), its small-strain tensor
 // eps = (G + G^T) / 2 with principal values eps_I >= eps_II, and its deviatoric invariant
@@ -16,9 +21,10 @@
 //
 // The reference is the state when the compute is created (or, when the group is empty then, the
 // first run's setup), kept by grain TAG so it survives the re-sorting of rows; compute_modify
-// ID reference takes a new one. Triangles of zero reference area (collinear centres) are dropped.
+// ID reference takes a new one; the rule is an argument, so both survive a restart.
 //
-// Output: scalar S2; vector [1] S2  [2] Nt  [3] mean I_d. Per triangle (dumps): triangles(),
+// Output: scalar S2; vector [1] S2  [2] Nt  [3] mean I_d  [4] Delaunay triangles excluded (zero
+// area or peeled). Creating a reference logs the counts. Per triangle (dumps): triangles(),
 // deviatoric_strain(), reference_positions(), current_positions(). Dimensionless.
 // Cost: the triangulation once per reference (O(N log N)); each evaluation O(N).
 #include "api/Style.h"
@@ -35,7 +41,7 @@ public:
     S2Compute(Simulation& sim, const std::string& id, const std::string& group, const Args& args);
     void init() override;
     bool has_scalar() const override { return true; }
-    std::size_t vector_size() const override { return 3; }
+    std::size_t vector_size() const override { return 4; }
     void modify(const Args& args) override;
 
     /// Takes the current positions of the group's grains as the reference and triangulates them.
@@ -57,6 +63,16 @@ public:
     /// S2 of a list of per-triangle I_d (0 when all are zero).
     static double s2_index(const std::vector<double>& deviatoric);
 
+    /// Which Delaunay triangles count (keyword `triangles`).
+    enum class Rule { full, interior };
+    Rule rule() const { return rule_; }
+    /// Boundary triangles whose smallest angle is below this (degrees) are peeled by `interior`.
+    static constexpr double sliver_angle = 10.0;
+    /// Triangles of the Delaunay triangulation left out (zero area, or peeled slivers).
+    std::size_t excluded() const { return excluded_; }
+    /// Smallest angle (degrees) of the triangles kept (0 when none).
+    double smallest_kept_angle() const { return smallest_kept_; }
+
     void write_state(BinaryWriter& out) const override;
     void read_state(BinaryReader& in) override;
 
@@ -68,6 +84,9 @@ private:
     void update();
     void triangulate();
     std::uint32_t bit_ = 1;
+    Rule rule_ = Rule::interior;
+    std::size_t excluded_ = 0;
+    double smallest_kept_ = 0.0;
     bool have_reference_ = false;
     std::vector<int> tags_;
     std::vector<Vec2> reference_, current_;
