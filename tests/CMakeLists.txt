@@ -17,3 +17,17 @@ vtk_module_autoinit(TARGETS granula_tests MODULES ${VTK_LIBRARIES})
 
 gtest_discover_tests(granula_tests DISCOVERY_TIMEOUT 60
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# The Python tools of the study (tools/study, tools/analyze_campaign, tools/plot_sample): unit tests
+# on synthetic data, and the pipeline campaign -> analysis -> figures on the tiny campaign.
+add_test(NAME tools.study_analysis
+         COMMAND /usr/bin/python3 -m unittest discover -v -s ${CMAKE_CURRENT_SOURCE_DIR}/tools
+                 -p test_study_analysis.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME tools.campaign_pipeline
+         COMMAND /usr/bin/python3 -m unittest discover -v -s ${CMAKE_CURRENT_SOURCE_DIR}/tools
+                 -p test_campaign_pipeline.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.study_analysis tools.campaign_pipeline PROPERTIES
+                     ENVIRONMENT "GRANULA_BINARY=$<TARGET_FILE:granula>;GRANULA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+set_tests_properties(tools.campaign_pipeline PROPERTIES TIMEOUT 600)
