@@ -9,6 +9,9 @@ The grains file (a .vtp, or a .pvd collection with --step) is coloured by a cell
 contacts and walls files of the same snapshot are found by name (run_grains.* -> run_contacts.*,
 run_walls.*). With --contacts, every contact is a tube whose radius grows with its normal force
 (the point array fn that the dump writes at both ends of each line), i.e. the force chains.
+Every coloured field has a colour bar in the right margin (the grains' field, and fn with
+--contacts), and the top left of the picture names the snapshot: file, step and simulated time
+(the Step and TimeValue field data of the .vtp).
 """
 import argparse
 import os
@@ -59,22 +62,46 @@ def lookup_table(lo, hi, cool_to_warm=True):
     return lut
 
 
-def scalar_bar(lut, title):
-    """A colour legend in the right margin, outside the scene's viewport."""
+def scalar_bar(lut, title, bottom=0.15, height=0.7):
+    """A colour legend in the right margin, outside the scene's viewport; bottom and height in
+    normalised coordinates of the margin, so that two legends can share it."""
     bar = vtk.vtkScalarBarActor()
     bar.SetLookupTable(lut)
     bar.SetTitle(title)
     bar.SetNumberOfLabels(4)
+    bar.SetLabelFormat("%-#.3g")  # short labels: the margin is 15% of the picture
     bar.UnconstrainedFontSizeOn()
     for text in (bar.GetTitleTextProperty(), bar.GetLabelTextProperty()):
         text.SetColor(0, 0, 0)
         text.SetFontSize(16)
         text.ItalicOff()
     bar.GetPositionCoordinate().SetCoordinateSystemToNormalizedViewport()
-    bar.SetPosition(0.2, 0.15)
-    bar.SetWidth(0.5)
-    bar.SetHeight(0.7)
+    bar.SetPosition(0.1, bottom)
+    bar.SetWidth(0.45)
+    bar.SetHeight(height)
     return bar
+
+
+def snapshot_time(data):
+    """(step, time) of a snapshot from its field data Step and TimeValue (None if absent)."""
+    out = []
+    for name in ("Step", "TimeValue"):
+        array = data.GetFieldData().GetArray(name)
+        out.append(array.GetTuple1(0) if array is not None and array.GetNumberOfTuples() else None)
+    return out
+
+
+def caption(text):
+    """A line of text at the top left of the scene."""
+    actor = vtk.vtkTextActor()
+    actor.SetInput(text)
+    prop = actor.GetTextProperty()
+    prop.SetColor(0, 0, 0)
+    prop.SetFontSize(22)
+    prop.SetVerticalJustificationToTop()
+    actor.GetPositionCoordinate().SetCoordinateSystemToNormalizedViewport()
+    actor.SetPosition(0.02, 0.98)
+    return actor
 
 
 def main():
@@ -146,6 +173,7 @@ def main():
     if size_array is not None and size_array.GetNumberOfTuples() > 0:
         mean_size = float(numpy_support.vtk_to_numpy(size_array).mean())
 
+    fn_bar = False
     contacts_file = sibling(grains_file, "contacts") if args.contacts else None
     if args.contacts and contacts_file is None:
         sys.exit(f"render_vtk: no contacts file beside {grains_file}")
@@ -174,7 +202,9 @@ def main():
             tube_actor = vtk.vtkActor()
             tube_actor.SetMapper(tube_mapper)
             renderer.AddActor(tube_actor)
-            legend.AddActor2D(scalar_bar(tube_mapper.GetLookupTable(), "fn"))
+            # Both colourings get a legend: fn below, the grains' field above.
+            legend.AddActor2D(scalar_bar(tube_mapper.GetLookupTable(), "fn [N]", 0.06, 0.4))
+            fn_bar = True
 
     walls_file = sibling(grains_file, "walls")
     if walls_file:
@@ -187,8 +217,20 @@ def main():
         wall_actor.GetProperty().SetLineWidth(3)
         renderer.AddActor(wall_actor)
 
-    if not args.contacts:
-        legend.AddActor2D(scalar_bar(grain_mapper.GetLookupTable(), args.field))
+    title = args.field if args.component < 0 or array.GetNumberOfComponents() == 1 \
+        else f"{args.field}[{args.component}]"
+    if fn_bar:
+        legend.AddActor2D(scalar_bar(grain_mapper.GetLookupTable(), title, 0.54, 0.4))
+    else:
+        legend.AddActor2D(scalar_bar(grain_mapper.GetLookupTable(), title))
+
+    step, time = snapshot_time(grains)
+    words = [os.path.basename(grains_file)]
+    if step is not None:
+        words.append(f"step {int(step)}")
+    if time is not None:
+        words.append(f"t = {time:.6g} s")
+    renderer.AddActor2D(caption("   ".join(words)))
 
     window = vtk.vtkRenderWindow()
     window.SetOffScreenRendering(1)
