@@ -180,10 +180,13 @@ class Contacts(unittest.TestCase):
     def test_omega_lambda(self):
         om, lam = ob.omega_lambda(100, 80, 60, 56)
         self.assertAlmostEqual(om, 0.8, places=14)
-        self.assertAlmostEqual(lam, 0.8 * 60 / 56, places=14)  # omega* N_a / N_b
+        self.assertAlmostEqual(lam, 56 / (0.8 * 60), places=14)  # N_b / (omega* N_a)
         # lambda = 1 when the group keeps its share of N*
         self.assertAlmostEqual(ob.omega_lambda(100, 80, 40, 32)[1], 1.0, places=14)
-        self.assertTrue(math.isnan(ob.omega_lambda(100, 80, 40, 0)[1]))
+        # ten complex contacts become simple ones, N* unchanged: SC gains (> 1), CC loses (< 1)
+        self.assertAlmostEqual(ob.omega_lambda(100, 100, 60, 70)[1], 70 / 60, places=14)
+        self.assertAlmostEqual(ob.omega_lambda(100, 100, 40, 30)[1], 30 / 40, places=14)
+        self.assertTrue(math.isnan(ob.omega_lambda(100, 80, 0, 5)[1]))
 
     def test_orientation_ratio(self):
         p, pm, pa = ob.orientation_ratio([10, 20, 0, 40], [5, 30, 3, 40])
@@ -272,10 +275,10 @@ class Sample(unittest.TestCase):
             self.assertAlmostEqual(row["psi_p_lo"], 0.02, places=9)
             self.assertAlmostEqual(row["psi_p_hi"], 0.04, places=9)
             self.assertAlmostEqual(row["omega_ip"], 170 / 200, places=12)
-            self.assertAlmostEqual(row["lambda_SC_ip"], (170 / 200) * 100 / 119, places=12)
-            self.assertAlmostEqual(row["lambda_CC_ip"], (170 / 200) * 100 / 51, places=12)
+            self.assertAlmostEqual(row["lambda_SC_ip"], 119 / ((170 / 200) * 100), places=12)
+            self.assertAlmostEqual(row["lambda_CC_ip"], 51 / ((170 / 200) * 100), places=12)
             self.assertAlmostEqual(row["omega_pc"], 160 / 170, places=12)
-            self.assertAlmostEqual(row["lambda_SC_pc"], (160 / 170) * 119 / 110, places=12)
+            self.assertAlmostEqual(row["lambda_SC_pc"], 110 / ((160 / 170) * 119), places=12)
             self.assertAlmostEqual(row["CEpct_c"], 90.0, places=9)
             self.assertAlmostEqual(row["P_all_ip"], 0.5, places=12)
             self.assertAlmostEqual(row["P_CC_pc"], 0.5, places=12)

@@ -107,14 +107,17 @@ def dilatancy(eps1, eps3, lo, hi):
 
 
 def omega_lambda(nstar_a, nstar_b, n_a, n_b):
-    """omega* = N*_b / N*_a and the paper's lambda = omega* . N_a / N_b (its sec. 5.1, verbatim).
+    """omega* = N*_b / N*_a and lambda = N_b / (omega* N_a) for one contact group (SC or CC).
 
-    N* counts neighbour contacts (a pair of grains once); N is the count of one group (SC or CC)
-    at states a and b. Note: lambda = (N_a / N*_a) / (N_b / N*_b), the ratio of the group's
-    fraction at a to that at b; returns (omega*, lambda) with nan where a divisor is 0.
+    N* counts neighbour contacts (a pair of grains once); N is the count of the group at states
+    a and b. lambda = (N_b / N*_b) / (N_a / N*_a), the group's share of N* at b over that at a:
+    lambda > 1 when the group gains on the others. The paper (sec. 5.1) prints
+    lambda = omega* N_a / N_b, the inverse; its own reading ("lambda smaller than 1 for CC and
+    greater than 1 for SC ... a transformation of CC into SC") holds only for this one, so this
+    is the one computed (doc/model/observables.md). Returns nan where a divisor is 0.
     """
     omega = nstar_b / nstar_a if nstar_a else float("nan")
-    lam = omega * n_a / n_b if n_b else float("nan")
+    lam = n_b / (omega * n_a) if (n_a and omega) else float("nan")
     return float(omega), float(lam)
 
 
