@@ -255,7 +255,7 @@ def all_figures(samples, groups_rows, outdir, notes=None):
     notes = notes if notes is not None else []
     paths = []
     paths += family_curves(samples, outdir, "eta", "η = (σ₁−σ₃)/(σ₁+σ₃) [-]", "eta_vs_eps1")
-    paths += family_curves(samples, outdir, "epsv", "ε_v = ε₁+ε₃ [%] (> 0 contraction)",
+    paths += family_curves(samples, outdir, "epsv", "ε_v [%] (> 0: contraction)",
                            "epsv_vs_eps1", scale=100.0)
     paths += vs_alpha(groups_rows, outdir, [("xi_i", "ξ (isotropic) [-]"),
                                             ("z_i", "z* (isotropic) [-]")], "xi_z_vs_alpha")
@@ -281,7 +281,7 @@ def plot_sample(row, ex, out_png):
     axes[0].axhline(row["eta_t"], color="k", ls=":", lw=0.8, label=f"φ_t = {row['phi_t']:.1f}°")
     axes[0].set_ylabel("η = (σ₁−σ₃)/(σ₁+σ₃) [-]")
     axes[1].plot(e, 100 * ex["epsv"], lw=1)
-    axes[1].set_ylabel("ε_v = ε₁+ε₃ [%] (> 0 contraction)")
+    axes[1].set_ylabel("ε_v [%] (> 0: contraction)")
     axes[1].set_title(f"ψ_p = {row['psi_p']:.1f}°, ψ_t = {row['psi_t']:.1f}° (> 0 dilation)", fontsize=9)
     axes[2].plot(e, ex["s2"], lw=1, label="S₂ (default rule)")
     axes[2].plot(e, ex["s2full"], lw=1, ls="--", label="S₂ full triangulation")
