@@ -63,6 +63,18 @@ enum FixHook : unsigned {
     END_OF_STEP = 1u << 5,       ///< after the step is complete, every `nevery` steps
 };
 
+/// A run-ending condition as a fix checks it (fix halt), for the run's progress line: the value
+/// of its last check, and with an ordering operator (< <= > >=) the distance to the target.
+struct HaltReport {
+    std::string name;     ///< the attribute as written, without a `v_` prefix
+    std::string op;       ///< "<", ">=", "==", ...
+    double target = 0.0;  ///< the value the attribute is compared with
+    bool ordered = false; ///< < <= > >=: the value approaches the target
+    long long step = -1;  ///< step of the last check; -1 before the first one of this run
+    double value = 0.0;   ///< the attribute at that check
+    double start = 0.0;   ///< the attribute at the first check of this run
+};
+
 class Fix {
 public:
     Fix(Simulation& sim, std::string id, std::string group)
@@ -96,7 +108,15 @@ public:
     virtual double vector(std::size_t /*i*/) { return 0.0; }
     /// Asks the run loop to end the current run after this step (fix halt, expand when done).
     bool halt_requested() const { return halt_; }
-    void clear_halt() { halt_ = false; }
+    /// Why, in a few words for the end-of-run line ("" when the fix gave none).
+    const std::string& halt_reason() const { return halt_reason_; }
+    void clear_halt() {
+        halt_ = false;
+        halt_reason_.clear();
+    }
+    /// The condition this fix ends runs on, updated at each of its checks (nullptr: none). Read
+    /// by the progress line, which never evaluates the attribute itself.
+    virtual const HaltReport* halt_report() const { return nullptr; }
 
     virtual void write_state(BinaryWriter&) const {}
     virtual void read_state(BinaryReader&) {}
@@ -109,12 +129,16 @@ public:
     Args style_args;
 
 protected:
-    void request_halt() { halt_ = true; }
+    void request_halt(std::string reason = {}) {
+        halt_ = true;
+        halt_reason_ = std::move(reason);
+    }
     Simulation& sim_;
     std::string id_, group_;
 
 private:
     bool halt_ = false;
+    std::string halt_reason_;
 };
 
 // ---------------------------------------------------------------------------------------------

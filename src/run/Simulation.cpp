@@ -404,7 +404,13 @@ void Simulation::run(long long n, bool pre, bool post) {
     run_last = step + n;
     stop_requested = false;
     for (auto& f : fixes) f->clear_halt();
-    progress.start(run_first, run_last);
+    // The progress line follows the first fix halt with an ordering condition, else the first
+    // with any condition.
+    const HaltReport* halt = nullptr;
+    for (auto& f : fixes)
+        if (const HaltReport* r = f->halt_report(); r && (!halt || (r->ordered && !halt->ordered)))
+            halt = r;
+    progress.start(run_first, run_last, halt);
     thermo.header(*this);
     thermo.line(*this);
     for (auto& d : dumps)
@@ -442,7 +448,17 @@ void Simulation::run(long long n, bool pre, bool post) {
                              1e9 * seconds /
                                  (static_cast<double>(steps) * static_cast<double>(grains.count())),
                              static_cast<double>(steps) / seconds));
-    if (stop_requested) out.both(fmt::format("Run stopped early at step {}\n", step));
+    if (stop_requested) {
+        std::string reason;
+        for (auto& f : fixes)
+            if (f->halt_requested()) {
+                reason =
+                    f->halt_reason().empty() ? "requested by fix " + f->id() : f->halt_reason();
+                break;
+            }
+        out.both(fmt::format("Run stopped early at step {}{}{}\n", step, reason.empty() ? "" : ": ",
+                             reason));
+    }
 }
 
 } // namespace granula

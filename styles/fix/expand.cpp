@@ -122,7 +122,8 @@ private:
         sim_.out.both(fmt::format("fix expand {}: mean wall stress {:.6g} N/m reached the target "
                                   "{:.6g} N/m at step {}; sizes grown by {:.6g}; growth stopped\n",
                                   id_, mean_wall_stress(), target_, sim_.step, factor_));
-        request_halt();
+        request_halt(
+            fmt::format("fix {} expand reached the mean wall stress {:.6g} N/m", id_, target_));
     }
 
     std::uint32_t bit_;

@@ -9,6 +9,8 @@
 // on; soft (the default, as LAMMPS): the run ends; LAMMPS then also skips later runs, which
 // Granula does not (yet) do: soft behaves as continue. message yes (default) prints the step and
 // value. The group is ignored. Output: f_ID = the attribute's value at the last check.
+// Each check also updates the fix's HaltReport, from which the run's progress line shows the
+// distance to VALUE and the time left (< <= > >=), or only the steps and time (== != |^).
 #include "core/Binary.h"
 #include "run/Simulation.h"
 
@@ -50,6 +52,10 @@ public:
             throw InputError("Invalid fix halt operator '" + op +
                              "'. Valid operators are: < <= > >= == != |^");
         value_ = parse_double(args[3], "fix halt value");
+        report_.name = attribute_.rfind("v_", 0) == 0 ? attribute_.substr(2) : attribute_;
+        report_.op = op;
+        report_.target = value_;
+        report_.ordered = op_ == Op::lt || op_ == Op::le || op_ == Op::gt || op_ == Op::ge;
         for (std::size_t k = 4; k < args.size(); k += 2) {
             if (k + 1 >= args.size()) throw InputError("Missing value after '" + args[k] + "'");
             const std::string& v = args[k + 1];
@@ -80,6 +86,7 @@ public:
         if (attribute_.rfind("v_", 0) == 0 && !sim_.evaluator->has_variable(attribute_.substr(2)))
             throw InputError("Could not find fix halt variable name '" + attribute_.substr(2) +
                              "'");
+        report_.step = -1; // a new run: its first check gives the start value
     }
 
     // The condition is a variable or formula, which may read any compute.
@@ -87,6 +94,9 @@ public:
 
     void end_of_step() override {
         last_ = evaluate();
+        if (report_.step < 0) report_.start = last_;
+        report_.step = sim_.step;
+        report_.value = last_;
         if (!holds(last_)) return;
         if (message_ || mode_ == Mode::hard)
             sim_.out.both(fmt::format("Fix halt condition for fix-id {} met on step {} with value "
@@ -95,8 +105,11 @@ public:
         if (mode_ == Mode::hard)
             throw RunError(fmt::format("Fix halt condition for fix-id {} met on step {} ({} {} {})",
                                        id_, sim_.step, attribute_, op_name(), value_));
-        request_halt();
+        request_halt(fmt::format("fix {} halt condition {} {} {} met with value {:.6g}", id_,
+                                 attribute_, op_name(), value_, last_));
     }
+
+    const HaltReport* halt_report() const override { return &report_; }
 
     std::optional<double> scalar() override { return last_; }
 
@@ -139,6 +152,7 @@ private:
     Mode mode_ = Mode::soft;
     bool message_ = true;
     double last_ = 0.0;
+    HaltReport report_;
 };
 
 } // namespace granula

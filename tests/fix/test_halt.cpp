@@ -2,8 +2,13 @@
 // the condition holds; `error continue` lets the deck go on, `error hard` is an error; bad input
 // names the offending word.
 #include "tests/fix/ProtocolDeck.h"
+#include "tests/support/TempDir.h"
 
 #include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
 
 namespace granula::test {
 namespace {
@@ -76,6 +81,70 @@ TEST(FixHalt, BadInputNamesTheWord) {
     EXPECT_NE(d.error("fix h all halt 10 v_s > 3 colour red").find("colour"), std::string::npos);
     d.run("fix h all halt 10 v_nothing > 3");
     EXPECT_NE(d.error("run 10").find("nothing"), std::string::npos);
+}
+
+/// The screen text of `lines` run on one disc, with a progress line at every 64th step.
+std::string screen_of_run(const std::vector<std::string>& lines) {
+    TempDir dir;
+    const std::string path = (dir.path / "screen.txt").string();
+    {
+        ProtocolDeck d;
+        d.out.set_screen(path);
+        one_disc(d);
+        d.sim().progress.interval_seconds = 0.0;
+        d.sim().progress.sample_seconds = 0.0;
+        for (const std::string& line : lines) d.run(line);
+        d.out.set_screen("none"); // closes the file
+    }
+    std::ifstream f(path);
+    std::ostringstream text;
+    text << f.rdbuf();
+    return text.str();
+}
+
+TEST(FixHalt, ProgressLineShowsTheAttributeTowardItsTarget) {
+    const std::string screen =
+        screen_of_run({"variable x equal step*0.01", "fix stop all halt 10 v_x >= 5 error continue",
+                       "run 100000000"});
+    // e.g. "  progress: x 4.40e+00 of 5.00e+00 (87%)  step 448  ...  0:00:00 elapsed  ... left"
+    const std::regex line(
+        R"(  progress: x \d\.\d\de[+-]\d\d of 5\.00e\+00 \(\d+%\)  step \d+  )"
+        R"(\d+ steps/s  \d+:\d\d:\d\d elapsed  (\d+:\d\d:\d\d left|time left unknown)\n)");
+    EXPECT_TRUE(std::regex_search(screen, line)) << screen;
+    EXPECT_NE(screen.find("progress: x 4.40e+00 of 5.00e+00 (87%)  step 448"), std::string::npos)
+        << screen; // the check of step 440 read at step 448: 4.4 of 5, from 0.1 (the first check,
+                   // step 10)
+    EXPECT_EQ(screen.find("of 100000000"), std::string::npos) << screen;
+    EXPECT_NE(screen.find("Run stopped early at step 500: fix stop halt condition v_x >= 5 met "
+                          "with value 5\n"),
+              std::string::npos)
+        << screen;
+}
+
+TEST(FixHalt, ProgressLineOfAnEqualityShowsStepsAndTimeOnly) {
+    const std::string screen =
+        screen_of_run({"variable settled equal step>=300",
+                       "fix other all halt 10 v_settled == 1 error continue", "run 100000000"});
+    EXPECT_NE(screen.find("progress: step 256  "), std::string::npos) << screen;
+    EXPECT_NE(screen.find("elapsed  (halt when settled == 1)\n"), std::string::npos) << screen;
+    EXPECT_EQ(screen.find("%"), std::string::npos) << screen;
+    EXPECT_EQ(screen.find("left"), std::string::npos) << screen;
+}
+
+TEST(FixHalt, ProgressFollowsTheFirstOrderedHalt) {
+    const std::string screen = screen_of_run(
+        {"variable y equal step", "variable z equal step*2",
+         "fix a all halt 10 v_y == -1 error continue", "fix b all halt 10 v_z > 400 error continue",
+         "fix c all halt 10 step > 1000 error continue", "run 100000000"});
+    EXPECT_NE(screen.find("progress: z "), std::string::npos) << screen;
+    EXPECT_EQ(screen.find("progress: y "), std::string::npos) << screen;
+    EXPECT_EQ(screen.find("halt when"), std::string::npos) << screen;
+}
+
+TEST(FixHalt, WithoutHaltTheProgressLineCountsTheRunsSteps) {
+    const std::string screen = screen_of_run({"run 200"});
+    EXPECT_NE(screen.find("progress:  32.0%  step 64 of 200"), std::string::npos) << screen;
+    EXPECT_EQ(screen.find("Run stopped early"), std::string::npos) << screen;
 }
 
 } // namespace
