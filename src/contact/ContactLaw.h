@@ -1,5 +1,6 @@
 #pragma once
-// The study's contact law (MODEL.md), the same for every shape and for grain-wall contacts:
+// The study's contact law (doc/model/contact-law.md), the same for every shape and for grain-wall
+// contacts:
 //   f_n = max(0, k_n h + g_n dh/dt),     g_n = 2 zeta sqrt(m_eff k_n)
 //   f_t: incremental spring, xi += v_t dt, f_t = -k_t xi, capped by Coulomb |f_t| <= mu f_n
 // The tangential spring is a scalar along t = perp(n): in 2D that is the spring "rotated with the

@@ -1,6 +1,6 @@
 #pragma once
 // Narrow phase for convex polygons: Moreau's shadow overlap, done as a global separating-axis
-// search (POLYGON-CONTACT.md, sections 1-2).
+// search (doc/model/polygon-contact.md).
 //
 // Physics. For two convex polygons the shadow overlap along a direction u is
 //   O(u) = max_{a in A} u.a - min_{b in B} u.b,

@@ -29,12 +29,12 @@ public:
     /// Discs (body-frame centres and radii); recentred on the union's centroid. Returns the row.
     int add_clump(const std::string& name, std::vector<Vec2> centres, std::vector<double> radii,
                   double alpha = 0.0);
-    /// The study's clump of three equal discs with ex-circle radius 1 (MODEL.md).
+    /// The study's clump of three equal discs with ex-circle radius 1 (doc/model/shapes.md).
     int add_trimer(const std::string& name, double alpha);
     /// A convex polygon (CCW after validation; recentred on its centroid). Throws InputError
     /// naming the shape when it is not strictly convex or degenerate.
     int add_polygon(const std::string& name, std::vector<Vec2> vertices, double alpha = 0.0);
-    /// The study's hexagon with ex-circle radius 1: vertices at 120k +- beta (MODEL.md).
+    /// The study's hexagon with ex-circle radius 1: vertices at 120k +- beta (doc/model/shapes.md).
     int add_hexagon(const std::string& name, double alpha);
 
     int find(const std::string& name) const; ///< -1 when absent
@@ -70,7 +70,7 @@ AreaMoments union_of_discs_moments(const std::vector<Vec2>& centres,
                                    const std::vector<double>& radii);
 AreaMoments polygon_moments(const std::vector<Vec2>& vertices);
 
-/// Closed forms of MODEL.md for the study's trimer at unit ex-circle radius.
+/// Closed forms of doc/model/shapes.md for the study's trimer at unit ex-circle radius.
 struct TrimerGeometry {
     double d, r, inradius;
 };

@@ -2,8 +2,8 @@
 //               [density RHO] seed S [region R] [attempts M]
 // create_grains single X Y shape NAME [size S] [angle DEG] [density RHO]
 //
-// The study's sample (MODEL.md): ex-circle AREAS uniform between pi RM^2 and area_ratio pi RM^2,
-// i.e. R1 = RM sqrt(1 + (area_ratio - 1) u); orientation uniform; random placement without
+// The study's sample (doc/model/shapes.md): ex-circle AREAS uniform between pi RM^2 and area_ratio
+// pi RM^2, i.e. R1 = RM sqrt(1 + (area_ratio - 1) u); orientation uniform; random placement without
 // overlap of bounding circles inside the region (default: the box), largest grains first.
 // The random numbers are drawn from mt19937_64 with our own uniform mapping: the same seed gives
 // the same sample on every machine and compiler.

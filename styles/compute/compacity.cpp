@@ -1,6 +1,6 @@
 // compute ID group compacity
 //
-// The solid fraction of the study (MODEL.md "Observables"):
+// The solid fraction of the study (doc/model/observables.md):
 //     xi = (sum over grains g of the group of A_g) / A_box,     A_g = a_shape s_g^2,
 // with a_shape the EXACT area of the grain's shape at unit scale from the shape table (a clump is
 // the union of its discs, never the sum; a polygon its shoelace area) and s_g the grain's scale;

@@ -1,8 +1,8 @@
 #pragma once
 // Shared by the contact computes (coordination, contacts, orientation, stress): the contact
 // table's points grouped by NEIGHBOUR CONTACT, i.e. by pair of bodies (two grains, or a grain and
-// a wall), and the study's classification of a pair of grains by its points (MODEL.md,
-// "Observables"; Szarf et al. 2011, Fig. 3):
+// a wall), and the study's classification of a pair of grains by its points
+// (doc/model/observables.md; Szarf et al. 2011, Fig. 3):
 //   polygons  CE: corner-edge (one point)             EE: edge-edge (two points)
 //   clumps    (i) one point (one disc pair)           (ii) two points involving three discs
 //             (iii) two points involving four discs   (iv) three points or more

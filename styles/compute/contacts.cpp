@@ -1,6 +1,6 @@
 // compute ID group contacts [points compressive|all]
 //
-// Counts of the study's contact types (MODEL.md "Observables"; Szarf et al. 2011, Fig. 3 and
+// Counts of the study's contact types (doc/model/observables.md; Szarf et al. 2011, Fig. 3 and
 // sec. 5.1) over the NEIGHBOUR contacts between two grains of the group (pairs of grains with at
 // least one selected point; walls excluded), classified by styles/compute/contact_pairs.h:
 //   polygons  CE (corner-edge, one point)  EE (edge-edge, two points)

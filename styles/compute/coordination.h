@@ -1,7 +1,7 @@
 #pragma once
 // compute ID group coordination [walls no|yes] [points compressive|all]
 //
-// The coordination number z* of the study (MODEL.md "Observables"; Szarf et al. 2011, sec. 3.1):
+// The coordination number z* of the study (doc/model/observables.md; Szarf et al. 2011, sec. 3.1):
 //     z* = (1/N*) sum over backbone grains of k_g,      N* = number of backbone grains
 // where k_g is the number of compressive NEIGHBOUR contacts of grain g (a pair of grains with at
 // least one contact point carrying fn > 0, counted once whatever its number of points) and the

@@ -1,6 +1,6 @@
 // compute ID group orientation N [file template] [count points|pairs] [points compressive|all]
 //
-// The fabric of the study (MODEL.md "Observables"; Szarf et al. 2011, sec. 5.2): a histogram of
+// The fabric of the study (doc/model/observables.md; Szarf et al. 2011, sec. 5.2): a histogram of
 // contact normal directions theta = atan2(n_y, n_x) folded into [0, pi) (a normal and its
 // opposite are the same contact direction), in N equal bins, for every contact between grains of
 // the group (walls excluded) and per contact group: CE, EE, SC, CC

@@ -2,7 +2,7 @@
 // compute ID group s2 [triangles full|interior]
 // compute_modify ID reference            (re-takes the reference state now)
 //
-// The shear-localisation indicator S2 of the study (MODEL.md "Observables"; Szarf et al. 2011,
+// The shear-localisation indicator S2 of the study (doc/model/observables.md; Szarf et al. 2011,
 // after Combe & Richefeu): the grain centres of the group are triangulated (the complete Delaunay
 // triangulation of their convex hull, CGAL's, exact predicates) in a reference state. Triangles
 // counted: `full` every one of nonzero reference area; `interior` (default) those minus the

@@ -1,7 +1,7 @@
 // compute ID group strain        (the group is not used: the walls are global)
 // compute_modify ID reference
 //
-// Strains of the sample from the wall positions (MODEL.md "Observables"), compression positive,
+// Strains of the sample from the wall positions (doc/model/observables.md), compression positive,
 // since a reference state with height H0 = yhi - ylo and width W0 = xhi - xlo:
 //     eps1 = (H0 - H) / H0   (vertical, axial)       eps3 = (W0 - W) / W0   (lateral)
 //     eps_v = eps1 + eps3    (volumetric, > 0 in contraction; the study's 2D "volume")

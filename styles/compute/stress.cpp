@@ -1,7 +1,7 @@
 // compute ID group stress [love_weber yes|no] [points compressive|all]
 //
-// Stresses of the sample, per unit thickness [N/m], compression positive (MODEL.md
-// "Observables"; Szarf et al. 2011, sec. 4).
+// Stresses of the sample, per unit thickness [N/m], compression positive
+// (doc/model/observables.md; Szarf et al. 2011, sec. 4).
 //
 // From the walls, with F^w the force the grains push on wall w (its normal force along the
 // outward normal plus its shear along the tangent) and r^w the wall's position relative to the

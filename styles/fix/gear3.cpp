@@ -1,7 +1,8 @@
 // fix ID group gear3: third-order Gear predictor-corrector (4 values r, v, a, da/dt), the scheme
 // of the study's polygon code (Allen & Tildesley, Nordsieck form, c = 1/6, 5/6, 1, 1/3), for
 // translation and rotation. The forces see the predicted position and velocity.
-// Stable for omega dt < sqrt(2) undamped; slightly dissipative (PHYSICS-CHECKS.md, section 3.3).
+// Stable for omega dt < sqrt(2) undamped; slightly dissipative (doc/model/physics-checks.md,
+// section 2).
 #include "core/Binary.h"
 #include "run/Simulation.h"
 #include "styles/fix/integrators.h"

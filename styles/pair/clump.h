@@ -3,7 +3,7 @@
 //
 // Contacts are found disc against disc between different grains; each touching member pair is one
 // contact point with its normal along the line of centres, overlap h = r_a + r_b - |x_b - x_a|,
-// and its own tangential spring, kept while that point stays in contact (MODEL.md, contact law).
+// and its own tangential spring, kept while that point stays in contact (doc/model/contact-law.md).
 // Grain-wall contacts: each member disc against each wall line (a wall has infinite mass).
 //
 // Syntax:  pair_style clump

@@ -1,12 +1,13 @@
 #pragma once
 // pair_style polygon/shadow: convex polygons with J.J. Moreau's shadow-overlap contacts, adapted
-// to soft (MD) contacts (POLYGON-CONTACT.md; the study's polygon family, MODEL.md).
+// to soft (MD) contacts (doc/model/polygon-contact.md; the study's polygon family,
+// doc/model/shapes.md).
 //
 // Physics. For each neighbour pair the narrow phase (src/geometry/ShadowOverlap) takes the global
 // minimum of the shadow overlap over the edge normals of both polygons (a separating-axis search),
 // clips the incident edge against the reference edge and returns the ends of the common segment:
 // one point (corner-edge, CE) or two (edge-edge, EE). Each point with overlap h > 0 carries the
-// MODEL.md law on its own:
+// law of doc/model/contact-law.md on its own:
 //   f_n = max(0, k_n h + g_n dh/dt),  g_n = 2 zeta sqrt(m_eff k_n),  m_eff = m_i m_j/(m_i + m_j)
 //   xi += v_t dt,  f_t = -k_t xi,  |f_t| <= mu f_n   (incremental spring, Coulomb cap)
 // so an EE contact has two springs and two dashpots (its damping ratio is sqrt(2) that of CE).

@@ -33,8 +33,8 @@ TEST(ComputeCompacity, DimerClumpHasTheLensSubtracted) {
 }
 
 TEST(ComputeCompacity, StudyTrimerHasTheClosedFormUnionArea) {
-    // MODEL.md: A = 3 [ (sqrt3/2) d R2 + r^2 phi ], phi = atan2(sqrt3 R2 / 2, R2 / 2 - d),
-    // d = alpha (2 - alpha) / (1 + alpha), r = 1 - d, R2 = d/2 + sqrt(r^2 - 3 d^2 / 4).
+    // doc/model/shapes.md: A = 3 [ (sqrt3/2) d R2 + r^2 phi ], phi = atan2(sqrt3 R2 / 2, R2 / 2 -
+    // d), d = alpha (2 - alpha) / (1 + alpha), r = 1 - d, R2 = d/2 + sqrt(r^2 - 3 d^2 / 4).
     for (double alpha : {0.1, 0.3, 0.5}) {
         Scene s;
         s.box(0, 5, 0, 5);
@@ -47,7 +47,7 @@ TEST(ComputeCompacity, StudyTrimerHasTheClosedFormUnionArea) {
         const double phi = std::atan2(std::sqrt(3.0) * r2 / 2, r2 / 2 - d);
         const double area = 3 * (std::sqrt(3.0) / 2 * d * r2 + r * r * phi) * size * size;
         EXPECT_NEAR(c.scalar(), area / 25.0, 1e-10) << "alpha " << alpha;
-        // The sum of the three discs overstates it by 38% at alpha = 0.3 (MODEL.md).
+        // The sum of the three discs overstates it by 38% at alpha = 0.3 (doc/model/shapes.md).
         if (alpha == 0.3) {
             EXPECT_NEAR(3 * std::numbers::pi * r * r * size * size / c.vector(2), 1.38, 0.01);
         }

@@ -113,8 +113,8 @@ TEST(VtkDumpOutline, CellAreasEqualGrainAreas) {
         if (grains[k].shape == disc) expected = s2 * 0.5 * segments * std::sin(2 * pi / segments);
         if (grains[k].shape == trimer) {
             expected = s2 * (shape.area - trimer_outline_loss(tg.d, tg.r, segments));
-            // The trimer's exact union area from MODEL.md is already inside shape.area; the loss
-            // is a few tenths of a percent at 24 segments, so a wrong chord count shows.
+            // The trimer's exact union area (doc/model/shapes.md) is already inside shape.area; the
+            // loss is a few tenths of a percent at 24 segments, so a wrong chord count shows.
             EXPECT_GT(s2 * shape.area - area, 1e-3 * s2 * shape.area);
         }
         EXPECT_NEAR(area, expected, 1e-12 * expected) << "grain " << k;

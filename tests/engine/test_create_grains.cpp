@@ -1,6 +1,6 @@
-// create_grains (the study's sample, MODEL.md): same seed = identical sample; ex-circle areas
-// uniform on [pi Rm^2, 9 pi Rm^2] (mean, standard deviation and a Kolmogorov-Smirnov test with
-// tolerances from the sample size); no two grains overlap and every grain is inside the walls;
+// create_grains (the study's sample, doc/model/shapes.md): same seed = identical sample; ex-circle
+// areas uniform on [pi Rm^2, 9 pi Rm^2] (mean, standard deviation and a Kolmogorov-Smirnov test
+// with tolerances from the sample size); no two grains overlap and every grain is inside the walls;
 // alpha = 0 gives discs; bad input is an InputError naming the word.
 #include "core/Error.h"
 #include "input/Interpreter.h"
@@ -78,8 +78,8 @@ TEST(CreateGrains, ExCircleAreasAreUniformBetweenPiRm2And9PiRm2) {
     for (int k = 0; k < n; ++k)
         D = std::max({D, (k + 1.0) / n - u[k], u[k] - static_cast<double>(k) / n});
     EXPECT_LT(D, 1.95 / std::sqrt(n));
-    // The same test rejects the other reading of "uniform by volume" (p(R) ~ 1/R^2, PHYSICS-CHECKS
-    // pitfall 1) for this sample size: the mean area would be 3 pi Rm^2, 20 sigma away.
+    // The same test rejects the other reading of "uniform by volume" (p(R) ~ 1/R^2,
+    // doc/model/shapes.md) for this sample size: the mean area would be 3 pi Rm^2, 20 sigma away.
     EXPECT_GT(std::abs(mean - 3 * pi * rm * rm), 10.0 * exact_sd / std::sqrt(n));
 }
 

@@ -1,4 +1,4 @@
-// The study's hexagon (MODEL.md): vertices on the unit ex-circle at 120k +- beta,
+// The study's hexagon (doc/model/shapes.md): vertices on the unit ex-circle at 120k +- beta,
 // beta = 60deg - acos(1 - alpha), alpha in [1 - sqrt(3)/2, 0.5]; alpha = 0.5 is a true triangle.
 // Shapes::add_hexagon's table row is checked against closed forms derived here, not from the code:
 // - the polygon is 3 chords subtending 2 beta and 3 subtending 120deg - 2 beta; the triangle
@@ -139,7 +139,7 @@ TEST(HexagonShape, VerticesOnTheExCircleAtTheModelAnglesCcwConvexCentred) {
         ASSERT_GE(static_cast<int>(shapes.vertex.size()), s.first + n);
         std::vector<Vec2> v(shapes.vertex.begin() + s.first, shapes.vertex.begin() + s.first + n);
 
-        // Expected vertex set of MODEL.md.
+        // Expected vertex set of doc/model/shapes.md.
         const double b = beta_of(alpha);
         std::vector<Vec2> want;
         for (int k = 0; k < 3; ++k) {

@@ -1,6 +1,6 @@
 // Clump mass properties: the shape table's exact union-of-discs area, centroid and polar moment
-// against (a) MODEL.md's closed form for the trimer's area, (b) the I/(m R^2) table of
-// PHYSICS-CHECKS.md section 4, and (c) an independent fine polar integration written here.
+// against (a) the closed form for the trimer's area and (b) the I/(m R^2) table, both of
+// doc/model/shapes.md, and (c) an independent fine polar integration written here.
 // A disc is a clump of one: same numbers as the closed forms of a disc.
 #include "core/Error.h"
 #include "grains/Shapes.h"
@@ -59,7 +59,7 @@ TEST(ClumpShape, TrimerGeometryFromAlphaMatchesModelClosedForm) {
 }
 
 TEST(ClumpShape, TrimerAreaAndInertiaAgainstClosedFormsAndTable) {
-    // PHYSICS-CHECKS.md section 4: nu = A / (pi R1^2) and I / (m R1^2) of the union.
+    // doc/model/shapes.md: nu = A / (pi R1^2) and I / (m R1^2) of the union.
     struct Row {
         double alpha, nu, inertia_ratio;
     };
@@ -75,7 +75,8 @@ TEST(ClumpShape, TrimerAreaAndInertiaAgainstClosedFormsAndTable) {
         EXPECT_EQ(s.kind, ShapeKind::clump);
         EXPECT_EQ(s.count, 3);
         EXPECT_NEAR(s.bounding_radius, 1.0, 1e-14);
-        // MODEL.md: A = 3 [ (sqrt3/2) d R2 + r^2 phi ], phi = atan2(sqrt3 R2 / 2, R2 / 2 - d).
+        // doc/model/shapes.md: A = 3 [ (sqrt3/2) d R2 + r^2 phi ], phi = atan2(sqrt3 R2 / 2, R2 / 2
+        // - d).
         const TrimerGeometry g = trimer_geometry(row.alpha);
         const double R2 = g.inradius;
         const double phi = std::atan2(std::sqrt(3.0) * R2 / 2.0, R2 / 2.0 - g.d);
@@ -84,7 +85,7 @@ TEST(ClumpShape, TrimerAreaAndInertiaAgainstClosedFormsAndTable) {
         EXPECT_NEAR(s.area / pi, row.nu, 6e-6);
         // Mass m = rho A, inertia I = rho J: I / (m R1^2) = J / A at R1 = 1.
         EXPECT_NEAR(s.polar_moment / s.area, row.inertia_ratio, 6e-6);
-        // Far below the sum of the discs' areas (the 38% of MODEL.md at alpha = 0.3).
+        // Far below the sum of the discs' areas (the 38% of doc/model/shapes.md at alpha = 0.3).
         EXPECT_LT(s.area, 3.0 * pi * g.r * g.r - 0.1);
     }
 }

@@ -1,6 +1,7 @@
 // The study's protocol decks (inputs/study: placement, expansion, isotropic compression) run whole
 // on 300 dense clumps (alpha 0.3) end with the packing in static equilibrium:
-// - kinetic energy per grain below 1e-6 sigma0 <d> (PHYSICS-CHECKS.md 3.6: 1e-8 to 1e-6 at
+// - kinetic energy per grain below 1e-6 sigma0 <d> (doc/model/physics-checks.md, section 7: 1e-8 to
+// 1e-6 at
 //   equilibrium); isotropic.in stops at 1e-4 sigma0^2 A / k_n, about 1e-7 sigma0 <d> per grain;
 // - unbalanced force: the mean over the force-bearing grains of |sum of the forces on the grain|
 //   below 1e-2 of the mean contact force. A grain vibrating with kinetic energy e at the contact
@@ -8,7 +9,8 @@
 //   and kappa = 1000 that is 0.045 sigma0 <d>, with a mean contact force of about sigma0 <d> / 2:
 //   1e-2 asks five times less than what the energy bound alone allows.
 // - the wall stresses equal the Love-Weber stress of the contact forces inside within 1%
-//   (PHYSICS-CHECKS.md 3.6): both are the same tensor only when every grain is balanced.
+//   (doc/model/physics-checks.md, section 7): both are the same tensor only when every grain is
+//   balanced.
 // Runs in a few seconds (about 170,000 steps of 300 grains).
 #include "styles/compute/coordination.h"
 #include "tests/fix/ProtocolDeck.h"

@@ -1,7 +1,7 @@
 // The polygon narrow phase (src/geometry/ShadowOverlap): Moreau's shadow overlap as a global SAT,
 // clipping to 1-2 vertex-edge sub-contacts, canonical feature ids, fallback for deep overlaps.
 // Reference values are computed here from the vertex coordinates, independently of the code's
-// path (SAT choice, clipping); see doc/validation/polygon-contact.md.
+// path (SAT choice, clipping); see doc/model/polygon-contact.md.
 #include "geometry/ShadowOverlap.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// pair_style polygon/shadow in motion (POLYGON-CONTACT.md 3.1, 3.2, 3.7): energy of frictionless
+// pair_style polygon/shadow in motion (doc/model/polygon-contact.md): energy of frictionless
 // undamped collisions converges at the integrator's order, momentum is conserved to round-off,
 // forces transform exactly under i <-> j and rigid motions, springs survive a reference switch,
 // corner-to-corner impacts stay finite and repulsive, restarts reproduce the springs, bad input is

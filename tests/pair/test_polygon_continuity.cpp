@@ -1,7 +1,8 @@
-// pair_style polygon/shadow: force and torque continuous through CE -> EE -> CE (POLYGON-CONTACT.md
-// 3.2, test T6), through the whole pair style (world-frame refresh, narrow phase, point law).
+// pair_style polygon/shadow: force and torque continuous through CE -> EE -> CE
+// (doc/model/polygon-contact.md), through the whole pair style (world-frame refresh, narrow phase,
+// point law).
 //
-// What to expect, derived from POLYGON-CONTACT.md 1.3 and 2.3 before measuring. A hexagon is held
+// What to expect, derived from doc/model/polygon-contact.md before measuring. A hexagon is held
 // at a fixed centre and turned through the position where one of its edges is parallel to the
 // edge it presses on (a wall, or another hexagon's edge). Each end of the common segment is a
 // vertex against an edge, with h its depth; the per-edge force of a point is kn h along that
@@ -163,7 +164,8 @@ template <class Run> void expect_continuous(Run run, double range, const char* w
 // sample, and its largest jump halves with the step.
 TEST(PolygonShadowContinuity, HexagonRockedOnAWallHasContinuousForceAndTorque) {
     for (double alpha : {regular_alpha, 0.3}) {
-        // Long edge: 2 sin(60 deg - beta) with beta = 60 deg - acos(1 - alpha) (MODEL.md).
+        // Long edge: 2 sin(60 deg - beta) with beta = 60 deg - acos(1 - alpha)
+        // (doc/model/shapes.md).
         const double beta = pi / 3 - std::acos(1.0 - alpha);
         const double L = 2.0 * std::sin(pi / 3 - beta), range = 3.0 * 2.0 * h0 / L;
         const Sweep fine = wall_sweep(alpha, "edge", 800, range);

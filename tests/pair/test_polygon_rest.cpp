@@ -1,4 +1,5 @@
-// pair_style polygon/shadow at rest and on an incline (POLYGON-CONTACT.md 3.3, 3.4, 3.7 T1):
+// pair_style polygon/shadow at rest and on an incline (doc/model/polygon-contact.md,
+// doc/model/physics-checks.md, sections 4-5):
 // targets are statics worked by hand (mg/2 per point, h = mg / (2 kn), Coulomb's
 // a = g (sin th - mu cos th), the moment balance of the two points), not values from the code.
 #include "styles/pair/polygon_shadow.h"

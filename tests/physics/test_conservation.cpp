@@ -1,4 +1,4 @@
-// Conservation laws of the engine, per integrator (PHYSICS-CHECKS.md 3.3):
+// Conservation laws of the engine, per integrator (doc/model/physics-checks.md, section 3):
 //  - an undamped frictionless collision conserves energy to the integrator's bound: velocity
 //    Verlet's energy error during contact is the shadow-energy gap (h^2/4) E_elastic, h = w0 dt;
 //  - the convergence order in dt on a smooth spring problem (a disc held between two walls):
@@ -90,7 +90,8 @@ TEST(EnergyConservation, VerletCollisionErrorIsTheShadowEnergyGap) {
 TEST(EnergyConservation, CollisionEnergyErrorShrinksWithTheStep) {
     // Leap-frog reports half-step velocities, so its energy is compared after the contact, where
     // the velocities are constant; gear3's during and after. The contact onset is a kink, so the
-    // post-collision error is at least first order in h for every scheme (PHYSICS-CHECKS 3.3).
+    // post-collision error is at least first order in h for every scheme
+    // (doc/model/physics-checks.md).
     for (const char* integ : {"verlet", "leapfrog", "gear3"}) {
         SCOPED_TRACE(integ);
         const EnergyError e1 = disc_collision(integ, 0.2), e2 = disc_collision(integ, 0.05);

@@ -1,4 +1,5 @@
-// Coulomb friction and the tangential spring (PHYSICS-CHECKS.md 3.4, 3.5; MODEL.md contact law):
+// Coulomb friction and the tangential spring (doc/model/physics-checks.md, section 4;
+// doc/model/contact-law.md):
 //  - a disc sliding on the floor decelerates at mu g and spins up at 2 mu g / R until it rolls
 //    at 2/3 of its initial speed; a clump sliding on two lobes decelerates at mu g;
 //  - a disc on an incline rolls with a = 2/3 g sin(th) when tan(th) <= 3 mu and slides with

@@ -1,6 +1,7 @@
-// Normal impact of the linear spring-dashpot with the force clamped at zero (PHYSICS-CHECKS.md
-// 3.1 (b), Schwager & Poeschel 2007): restitution e and contact duration t_c against the closed
-// forms, for disc-disc (unequal masses: checks m_eff) and disc-wall impacts, every integrator.
+// Normal impact of the linear spring-dashpot with the force clamped at zero
+// (doc/model/physics-checks.md, section 1; Schwager & Poeschel 2007): restitution e and contact
+// duration t_c against the closed forms, for disc-disc (unequal masses: checks m_eff) and disc-wall
+// impacts, every integrator.
 #include "support/Scene.h"
 
 #include <gtest/gtest.h>
@@ -29,7 +30,8 @@ Impact closed_form(double zeta) {
 }
 
 TEST(ClosedForm, RestitutionTableOfPhysicsChecks) {
-    // The table of PHYSICS-CHECKS.md 3.1 (b), an independent check of the formulas above.
+    // The values of doc/model/physics-checks.md, section 1, an independent check of the formulas
+    // above.
     EXPECT_NEAR(closed_form(0.1).e, 0.74408, 2e-5);
     EXPECT_NEAR(closed_form(0.1).tc_omega0, 2.95608, 2e-5);
     EXPECT_NEAR(closed_form(0.5).e, 0.29844, 2e-5);
@@ -113,9 +115,9 @@ INSTANTIATE_TEST_SUITE_P(Integrators, NormalImpact,
                          ::testing::Values("verlet", "leapfrog", "gear3"));
 
 TEST(NormalImpact, VerletRestitutionErrorIsFirstOrderWithDamping) {
-    // Damping sees the half-step velocity: |e - e_exact| ~ C h (PHYSICS-CHECKS.md 3.1).
-    // The onset phase adds an error that oscillates with h; averaging over phases leaves the
-    // systematic part, whose order is the integrator's.
+    // Damping sees the half-step velocity: |e - e_exact| ~ C h (doc/model/physics-checks.md,
+    // section 1). The onset phase adds an error that oscillates with h; averaging over phases
+    // leaves the systematic part, whose order is the integrator's.
     const double exact = closed_form(0.3).e;
     auto error = [&](double h) {
         double sum = 0.0;

@@ -1,10 +1,10 @@
-// Time-step stability (PHYSICS-CHECKS.md 3.3): a disc resting on the floor under gravity, nudged
-// by a small amplitude, is a linear spring-dashpot (w = sqrt(kn / m), h = w dt) as long as it
-// stays in contact. The thresholds where each integrator turns unstable are where theory puts
-// them: central difference (verlet, leapfrog) h < 2 undamped and h < 2 (sqrt(1 + z^2) - z) with
-// the damping seeing the lagged velocity; gear3 (4-value Gear) h < sqrt(2) undamped and h < 0.482
-// at z = 0.5. And every integrator is stable at the default-sized step 0.1 sqrt(m_min / kn) in
-// a dense frictional, damped packing of clumps.
+// Time-step stability (doc/model/physics-checks.md, section 2): a disc resting on the floor under
+// gravity, nudged by a small amplitude, is a linear spring-dashpot (w = sqrt(kn / m), h = w dt) as
+// long as it stays in contact. The thresholds where each integrator turns unstable are where theory
+// puts them: central difference (verlet, leapfrog) h < 2 undamped and h < 2 (sqrt(1 + z^2) - z)
+// with the damping seeing the lagged velocity; gear3 (4-value Gear) h < sqrt(2) undamped and
+// h < 0.482 at z = 0.5. And every integrator is stable at the default-sized step
+// 0.1 sqrt(m_min / kn) in a dense frictional, damped packing of clumps.
 #include "support/Scene.h"
 
 #include "grains/Random.h"

@@ -95,7 +95,7 @@ def write(path, d):
 
 
 def polygon_moments(points):
-    """Area, centroid and polar moment about the centroid (shoelace, POLYGON-CONTACT.md 4.3)."""
+    """Area, centroid and polar moment about the centroid (shoelace, doc/model/shapes.md)."""
     a = cx = cy = j = 0.0
     n = len(points)
     for k in range(n):
