@@ -28,6 +28,16 @@ add_test(NAME tools.campaign_pipeline
          COMMAND /usr/bin/python3 -m unittest discover -v -s ${CMAKE_CURRENT_SOURCE_DIR}/tools
                  -p test_campaign_pipeline.py
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(tools.study_analysis tools.campaign_pipeline PROPERTIES
+add_test(NAME tools.tutorial
+         COMMAND /usr/bin/python3 -m unittest discover -v -s ${CMAKE_CURRENT_SOURCE_DIR}/tools
+                 -p test_tutorial.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.study_analysis tools.campaign_pipeline tools.tutorial PROPERTIES
                      ENVIRONMENT "GRANULA_BINARY=$<TARGET_FILE:granula>;GRANULA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-set_tests_properties(tools.campaign_pipeline PROPERTIES TIMEOUT 600)
+set_tests_properties(tools.campaign_pipeline tools.tutorial PROPERTIES TIMEOUT 600)
+# doc/validation/protocol.md quotes the main job's states: they must be this build's.
+add_test(NAME tools.doc_main_job
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/doc_main_job --check
+                 --granula $<TARGET_FILE:granula>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.doc_main_job PROPERTIES TIMEOUT 600)

@@ -240,13 +240,15 @@ def strain_maps(samples, outdir, notes=None):
     fig, axes = plt.subplots(1, len(picks), figsize=(6.2 * len(picks), 5), squeeze=False,
                              layout="constrained")
     for ax, (r, (xy, tris, idd, step)) in zip(axes[0], picks):
+        # the scale stops at the 98th percentile: a few triangles at the walls would otherwise
+        # take the whole colour range and hide the bands (the bar's arrow marks the clipped)
         tpc = ax.tripcolor(xy[:, 0], xy[:, 1], tris, facecolors=idd, cmap="inferno",
-                           edgecolors="none")
+                           edgecolors="none", vmin=0.0, vmax=float(np.percentile(idd, 98)))
         ax.set_aspect("equal")
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
         ax.set_title(f"{r['tag']}\nε₁ = {100 * r['eps1_end']:.2f} %  (step {step})", fontsize=9)
-        fig.colorbar(tpc, ax=ax, label="I_d = ε_I − ε_II [-]", shrink=0.85)
+        fig.colorbar(tpc, ax=ax, label="I_d = ε_I − ε_II [-]", shrink=0.85, extend="max")
     return save(fig, outdir, "strain_maps")
 
 

@@ -93,8 +93,8 @@ def write_md(path, groups, params):
              f"(sin psi = -d eps_v / d(eps1 - eps3), fits against eps1): psi_p over "
              f"[eps_p - {100 * params['peak_half_window']:g}%, eps_p + "
              f"{100 * params['peak_half_window']:g}%] (clipped), psi_t over the phi_t window. "
-             "CE% = CE group (clumps) or polygon CE over N*. lambda = omega* N_a / N_b (the "
-             "paper's formula), <P> = sum N_b(theta) / sum N_a(theta).",
+             "CE% = CE group (clumps) or polygon CE over N*. lambda = N_b / (omega* N_a) ("
+             "doc/model/observables.md), <P> = sum N_b(theta) / sum N_a(theta).",
              ""]
     head = ["shape", "state", "alpha", "n"] + [h for _, h, _ in MD_COLUMNS]
     lines.append("| " + " | ".join(head) + " |")
