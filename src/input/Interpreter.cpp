@@ -4,6 +4,7 @@
 #include "core/Error.h"
 #include "input/Format.h"
 #include "output/Output.h"
+#include "restart/Signals.h"
 #include "run/Simulation.h"
 
 #include <cerrno>
@@ -95,6 +96,9 @@ void Interpreter::run_source(Source& source) {
         if (!line) break;
         source.line = line->first_line;
         try {
+            // A deck that loops without a run (label/jump) sees SIGINT and SIGTERM here, before
+            // its next command, and stops as a run does.
+            if (const int signal = signals::pending_stop()) sim_->stop_on_signal(signal, false);
             execute(line->text, true);
         } catch (const LocatedError&) {
             throw;

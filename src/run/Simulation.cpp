@@ -293,9 +293,13 @@ void Simulation::check_state_or_save() {
     }
 }
 
-void Simulation::stop_on_signal(int signal) {
+void Simulation::stop_on_signal(int signal, bool in_run) {
     signals::clear_stop();
-    if (thermo.last_step != step) thermo.line(*this);
+    if (!box.defined) // between commands, before create_box: there is no state to save
+        throw RunError(fmt::format("Interrupted by {} at step {}; no simulation box yet, so no "
+                                   "restart file was written",
+                                   signals::name(signal), step));
+    if (in_run && thermo.last_step != step) thermo.line(*this);
     // Snapshots still being written complete before the exit; their failure joins the message.
     std::string unwritten;
     for (auto& d : dumps) {

@@ -76,6 +76,10 @@ public:
     void run(long long n, bool pre = true, bool post = true);
     /// Set by a fix (halt) or a signal: the run ends after the current step.
     bool stop_requested = false;
+    /// SIGINT/SIGTERM seen: writes a restart and the pending output, then raises RunError. The
+    /// interpreter calls it between commands (`in_run` false: no thermo line) so that a deck
+    /// looping without a run stops too.
+    void stop_on_signal(int signal, bool in_run = true);
 
     // --- the contact table (ContactTable) ------------------------------------------------------
     /// Whether the pair style records the contact table on `step` of the current run: only when
@@ -137,8 +141,6 @@ private:
     void output_step();
     /// check_state(), and on failure a last restart file and dump for inspection.
     void check_state_or_save();
-    /// SIGINT/SIGTERM seen: writes a restart and the pending output, then raises RunError.
-    void stop_on_signal(int signal);
     std::vector<Fix*> hook_[6];
     bool needs_setup_ = true;
     bool contacts_wanted_ = false;         ///< some compute or dump reads the contact table (init)
