@@ -188,11 +188,25 @@ void Simulation::setup() {
     if (!box.defined) throw InputError("Run command before the box is defined (create_box)");
     if (!pair && grains.count() > 0) throw InputError("Run with grains but no pair_style");
     if (dt <= 0.0) throw InputError("Run command before the timestep is set");
-    int integrated = 0;
-    for (auto& f : fixes) integrated += f->integrates() ? 1 : 0;
-    if (integrated == 0 && grains.count() > 0)
+    std::vector<const Fix*> integrators;
+    for (auto& f : fixes)
+        if (f->integrates()) integrators.push_back(f.get());
+    if (integrators.empty() && grains.count() > 0)
         out.warning("No fix integrates the grains: they will not move");
-    if (integrated > 1) out.warning("More than one fix integrates the grains");
+    // A grain in the groups of two integrating fixes would advance twice per step.
+    for (std::size_t a = 0; a < integrators.size(); ++a)
+        for (std::size_t b = a + 1; b < integrators.size(); ++b) {
+            const std::uint32_t both =
+                groups.bit(integrators[a]->group()) | groups.bit(integrators[b]->group());
+            for (std::size_t i = 0; i < grains.count(); ++i)
+                if ((grains.mask[i] & both) == both)
+                    throw InputError(fmt::format(
+                        "Fix {} ({}, group {}) and fix {} ({}, group {}) both integrate grain {}: "
+                        "each grain may be in the group of one integrating fix only",
+                        integrators[a]->id(), integrators[a]->style_name, integrators[a]->group(),
+                        integrators[b]->id(), integrators[b]->style_name, integrators[b]->group(),
+                        grains.tag[i]));
+        }
 
     const double tc = critical_timestep();
     if (tc > 0) {
