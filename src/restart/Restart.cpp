@@ -2,6 +2,7 @@
 
 #include "core/Binary.h"
 #include "core/Error.h"
+#include "grains/FiniteState.h"
 #include "output/AtomicFile.h"
 #include "run/Simulation.h"
 
@@ -474,6 +475,9 @@ std::vector<char> encode(const Simulation& sim) {
 }
 
 void write_file(const Simulation& sim, const std::string& path) {
+    if (const std::string broken = non_finite_state(sim.box, sim.grains); !broken.empty())
+        throw RunError(
+            fmt::format("Cannot write restart file '{}' at step {}: {}", path, sim.step, broken));
     const std::vector<char> bytes = encode(sim);
     write_file_atomically(path, std::string_view(bytes.data(), bytes.size()));
 }

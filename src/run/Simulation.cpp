@@ -1,6 +1,7 @@
 #include "run/Simulation.h"
 
 #include "core/Error.h"
+#include "grains/FiniteState.h"
 #include "restart/Restart.h"
 #include "restart/Signals.h"
 
@@ -283,7 +284,12 @@ void Simulation::step_once() {
         if (f->nevery <= 1 || step % f->nevery == 0) f->end_of_step();
     for (Fix* f : hook_[5])
         if (f->halt_requested()) stop_requested = true;
-    if (check_every > 0 && step % check_every == 0) check_state_or_save();
+    // Every step, at O(1) plus one pass over the velocities: walls that crossed or a state gone
+    // non-finite stop the run on the step it happens; the full check runs every check_every.
+    const bool walls_crossed = box.defined && !(box.wall[xlo].position < box.wall[xhi].position &&
+                                                box.wall[ylo].position < box.wall[yhi].position);
+    if (walls_crossed || !velocities_finite(grains) || (check_every > 0 && step % check_every == 0))
+        check_state_or_save();
 }
 
 void Simulation::check_state_or_save() {
@@ -342,6 +348,22 @@ void Simulation::output_step() {
 
 void Simulation::check_state() {
     const std::size_t n = grains.count();
+    if (box.defined) {
+        if (const std::string broken = non_finite_state(box, grains); !broken.empty())
+            throw RunError(fmt::format("Step {}: {}. Likely cause: the time step is too large for "
+                                       "the contact stiffness (dt = {:.4g} sqrt(m_min/k_n))",
+                                       step, broken, dt / std::max(critical_timestep(), 1e-300)));
+        for (int axis = 0; axis < 2; ++axis) {
+            const Wall& lo = box.wall[2 * axis];
+            const Wall& hi = box.wall[2 * axis + 1];
+            if (!(lo.position < hi.position))
+                throw RunError(fmt::format(
+                    "Step {}: walls {} ({:.6g}) and {} ({:.6g}) have crossed. Likely cause: a "
+                    "wall moved too fast (servo gain or maximum wall speed) or a strain rate "
+                    "that closes the box",
+                    step, Box::name(2 * axis), lo.position, Box::name(2 * axis + 1), hi.position));
+        }
+    }
     for (std::size_t i = 0; i < n; ++i) {
         const bool finite = std::isfinite(grains.x[i].x) && std::isfinite(grains.x[i].y) &&
                             std::isfinite(grains.v[i].x) && std::isfinite(grains.v[i].y) &&

@@ -3,6 +3,7 @@
 // atomically; `*` in FILE is replaced by the step. Numbers are printed with 17 significant
 // digits, so that reading the file back gives the same doubles.
 #include "api/Command.h"
+#include "grains/FiniteState.h"
 #include "input/Interpreter.h"
 #include "output/AtomicFile.h"
 #include "restart/Restart.h"
@@ -30,6 +31,9 @@ void write_data_command(Interpreter& in, const Args& args) {
                          "' (write_data FILE)");
     const Simulation& sim = in.sim();
     if (!sim.box.defined) throw InputError("Write_data command before the box is defined");
+    if (const std::string broken = non_finite_state(sim.box, sim.grains); !broken.empty())
+        throw RunError(
+            fmt::format("Cannot write data file '{}' at step {}: {}", args[0], sim.step, broken));
     const Box& box = sim.box;
     const Shapes& shapes = sim.shapes;
     const Grains& g = sim.grains;

@@ -1,5 +1,6 @@
 #include "styles/dump/vtk.h"
 
+#include "grains/FiniteState.h"
 #include "output/AtomicFile.h"
 #include "output/Outline.h"
 #include "run/Simulation.h"
@@ -714,6 +715,8 @@ void VtkDump::write_snapshot(const Snapshot& snapshot) {
 }
 
 void VtkDump::write() {
+    if (const std::string broken = non_finite_state(sim_.box, sim_.grains); !broken.empty())
+        throw RunError(fmt::format("Dump {} cannot write step {}: {}", id(), sim_.step, broken));
     const auto start = std::chrono::steady_clock::now();
     wait_for_writer(); // at most one snapshot in flight: bounded memory, snapshots in order
     cost_.waiting += seconds_since(start);

@@ -65,17 +65,14 @@ TEST(FailureHandling, UnstableTimeStepIsCaught) {
     EXPECT_NE(e.find("grain "), std::string::npos) << e;
     EXPECT_NE(e.find("time step"), std::string::npos) << e;
     const long long failed_step = unstable.sim().step;
-    EXPECT_EQ(failed_step % 1000, 0); // found at the periodic check
+    // found on the step the state went non-finite (issue 29), not at the periodic check
+    EXPECT_LT(failed_step, 1000);
     EXPECT_NE(e.find("Step " + std::to_string(failed_step)), std::string::npos) << e;
-    // the last state, for inspection, reads back
-    const fs::path saved =
-        dir.path / ("granula." + std::to_string(failed_step) + ".failed.restart");
-    EXPECT_NE(e.find(saved.string()), std::string::npos) << e;
-    ASSERT_TRUE(fs::exists(saved));
-    Deck reader;
-    reader.run("read_restart " + saved.string());
-    EXPECT_EQ(reader.sim().step, failed_step);
-    EXPECT_EQ(reader.sim().grains.count(), 40u);
+    // and the non-finite state is not saved as if it were a state
+    EXPECT_NE(e.find("non-finite"), std::string::npos) << e;
+    EXPECT_NE(e.find("saving failed"), std::string::npos) << e;
+    EXPECT_FALSE(
+        fs::exists(dir.path / ("granula." + std::to_string(failed_step) + ".failed.restart")));
 }
 
 void expect_clean_stop(int signal, const char* name) {
