@@ -160,5 +160,12 @@ TEST(Control, Quit) {
               "QUIT 2\n");
 }
 
+TEST(Control, QuitStatusIsTakenModulo256AsLammps) {
+    DeckRunner r;
+    // lmp 2021: `quit 300` exits with status 44 (the system keeps the low 8 bits), `quit -1` 255
+    EXPECT_EQ(r.run("quit 300\n"), "QUIT 44\n");
+    EXPECT_EQ(r.run("quit -1\n"), "QUIT 255\n");
+}
+
 } // namespace
 } // namespace granula::test

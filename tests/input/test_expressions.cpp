@@ -20,6 +20,14 @@ TEST(Expressions, PrecedenceAndAssociativity) {
               "1 1 1 9 0.5 1\n");
 }
 
+TEST(Expressions, NegativeBaseWithFractionalExponentIsNanAsLammps) {
+    DeckRunner r;
+    // lmp 2021 prints "a=-nan b=-512 c=-nan": ^ is C's pow(), real-valued, with no cube root of
+    // a negative number and no error
+    EXPECT_EQ(r.run("print \"a=$((-8)^(1/3)) b=$((-8)^3) c=$((-8)^0.5)\"\n"),
+              "a=-nan b=-512 c=-nan\n");
+}
+
 TEST(Expressions, ComparisonsAndLogic) {
     DeckRunner r;
     // lmp 2021: "1 0 1 1 0 1 0 1 0"
