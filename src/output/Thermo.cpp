@@ -283,7 +283,9 @@ void Thermo::header(Simulation& sim) {
 void Thermo::line(Simulation& sim) {
     sim.out.both(line_text(sim) + "\n");
     last_step = sim.step;
-    if (flush) sim.out.flush();
+    // Always, whatever thermo_modify flush says: a run killed in its first seconds leaves its
+    // screen and log up to the last thermo line (one flush per line costs nothing measurable).
+    sim.out.flush();
 }
 
 } // namespace granula
