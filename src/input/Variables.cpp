@@ -4,6 +4,7 @@
 #include "core/Parse.h"
 #include "input/Format.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -88,11 +89,68 @@ void check_variable_name(const std::string& name) {
                          "' must have only alphanumeric characters or underscores");
 }
 
+namespace {
+
+/// The names a variable's text refers to: v_NAME, ${NAME} and $X.
+std::vector<std::string> referenced_names(const Variable& v) {
+    std::vector<std::string> names;
+    const auto word = [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    };
+    for (const std::string& text : v.data)
+        for (std::size_t i = 0; i < text.size(); ++i) {
+            std::size_t first = std::string::npos, last = 0;
+            if (text.compare(i, 2, "v_") == 0 && (i == 0 || !word(text[i - 1]))) {
+                first = i + 2;
+                last = first;
+                while (last < text.size() && word(text[last])) ++last;
+            } else if (text[i] == '$' && i + 1 < text.size()) {
+                if (text[i + 1] == '{') {
+                    first = i + 2;
+                    last = text.find('}', first);
+                    if (last == std::string::npos) last = text.size();
+                } else if (text[i + 1] != '(') {
+                    first = i + 1;
+                    last = i + 2;
+                }
+            }
+            if (first != std::string::npos && last > first)
+                names.push_back(text.substr(first, last - first));
+        }
+    return names;
+}
+
+/// Whether `name`'s definition reaches `name` again through the texts of the variables it refers
+/// to: a true cycle, as opposed to a long chain.
+bool refers_to_itself(const Variables& vars, const std::string& name) {
+    std::vector<std::string> todo{name}, seen;
+    while (!todo.empty()) {
+        const std::string current = todo.back();
+        todo.pop_back();
+        const Variable* v = vars.find(current);
+        if (!v) continue;
+        for (const std::string& next : referenced_names(*v)) {
+            if (next == name) return true;
+            if (std::find(seen.begin(), seen.end(), next) == seen.end()) {
+                seen.push_back(next);
+                todo.push_back(next);
+            }
+        }
+    }
+    return false;
+}
+
+} // namespace
+
 Variables::DepthGuard::DepthGuard(Variables& v, const std::string& name) : vars(v) {
-    if (++vars.depth_ > 64) {
+    constexpr int limit = 64;
+    if (++vars.depth_ > limit) {
         --vars.depth_;
-        throw InputError("Variable '" + name +
-                         "' is defined through itself (variables nested more than 64 deep)");
+        if (refers_to_itself(vars, name))
+            throw InputError("Variable '" + name + "' is defined through itself");
+        throw InputError("Variable '" + name + "' is nested too deep: variables evaluating one " +
+                         "another reached the nesting limit of " + std::to_string(limit) +
+                         " levels (no variable here refers to itself; shorten the chain)");
     }
 }
 
