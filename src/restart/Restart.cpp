@@ -6,6 +6,8 @@
 #include "output/AtomicFile.h"
 #include "run/Simulation.h"
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -546,10 +548,19 @@ void decode(Simulation& sim, const std::vector<char>& bytes, const std::string& 
 }
 
 void read_file(Simulation& sim, const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw InputError("Cannot read restart file '" + path + "': it is a directory");
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError("Cannot open restart file '" + path + "'");
-    std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) throw InputError("Cannot read restart file '" + path + "'");
+    if (!in) throw InputError("Cannot open restart file '" + path + "': " + std::strerror(errno));
+    std::vector<char> bytes;
+    try {
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    } catch (const std::exception&) {
+        in.setstate(std::ios::badbit);
+    }
+    if (in.bad())
+        throw InputError("Cannot read restart file '" + path + "': " + std::strerror(errno));
     decode(sim, bytes, path);
 }
 

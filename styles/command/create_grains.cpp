@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <numbers>
 
 namespace granula {
@@ -134,6 +135,23 @@ void create_grains_command(Interpreter& in, const Args& args) {
     const int shape = resolve_shape(sim.shapes, kind, alpha, has_alpha);
     const double bound = sim.shapes[shape].bounding_radius;
 
+    // Before any allocation: a count the 32-bit grain ids cannot number, or grains whose
+    // smallest possible total area exceeds the region's (placements never overlap), is refused.
+    const long long max_grains = std::numeric_limits<int>::max();
+    if (count > max_grains - static_cast<long long>(sim.grains.count()))
+        throw InputError(fmt::format(
+            "create_grains {}: too many grains; with the {} already present the total would "
+            "exceed {}, the largest count a grain id (32-bit) can number",
+            count, sim.grains.count(), max_grains));
+    const double region_area = (region.xhi - region.xlo) * (region.yhi - region.ylo);
+    const double least_area =
+        static_cast<double>(count) * std::numbers::pi * (radius * bound) * (radius * bound);
+    if (least_area > region_area)
+        throw InputError(fmt::format(
+            "create_grains {}: too many grains for the region; their bounding circles (radius at "
+            "least {:.4g}) cover at least {:.4g} m^2, {:.3g} times the region's {:.4g} m^2, and "
+            "grains are placed without overlap",
+            count, radius * bound, least_area, least_area / region_area, region_area));
     std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
     const std::size_t n = static_cast<std::size_t>(count);
     std::vector<double> size(n), angle(n);
@@ -151,7 +169,11 @@ void create_grains_command(Interpreter& in, const Args& args) {
     double existing_rmax = 0;
     for (std::size_t i = 0; i < g.count(); ++i)
         existing_rmax = std::max(existing_rmax, g.size[i] * sim.shapes[g.shape[i]].bounding_radius);
-    const double cell = 2.0 * std::max(rmax, existing_rmax) + 1e-12;
+    // Cells at least one grain diameter wide, and never more than about four per grain: tiny
+    // grains in a large region would otherwise need a grid larger than memory.
+    const double max_cells = 4.0 * static_cast<double>(n + g.count()) + 1024.0;
+    const double cell =
+        std::max(2.0 * std::max(rmax, existing_rmax) + 1e-12, std::sqrt(region_area / max_cells));
     const int nx = std::max(1, static_cast<int>((region.xhi - region.xlo) / cell) + 1);
     const int ny = std::max(1, static_cast<int>((region.yhi - region.ylo) / cell) + 1);
     std::vector<std::vector<std::pair<Vec2, double>>> cells(static_cast<std::size_t>(nx) * ny);

@@ -6,6 +6,9 @@
 #include "input/Interpreter.h"
 #include "run/Simulation.h"
 
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
@@ -44,8 +47,11 @@ void read_data_command(Interpreter& in, const Args& args) {
         throw InputError("read_data needs an empty scene: it must come before create_box, shape "
                          "and create_grains (or after 'clear')");
     const std::string& path = args[0];
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw InputError("Cannot read data file '" + path + "': it is a directory");
     std::ifstream file(path);
-    if (!file) throw InputError("Cannot open data file '" + path + "'");
+    if (!file) throw InputError("Cannot open data file '" + path + "': " + std::strerror(errno));
 
     std::vector<DataLine> lines;
     std::string text;

@@ -152,8 +152,9 @@ TEST(CreateGrains, BadInputNamesTheWord) {
               std::string::npos);
     EXPECT_NE(message("create_grains 10 shape clump alpha 0.3 radius 0.01").find("seed"),
               std::string::npos);
+    // more grains than the region's area holds: refused before any placement (issue 29)
     EXPECT_NE(message("create_grains 100000 shape disc radius 0.05 seed 1 attempts 100")
-                  .find("could not place"),
+                  .find("too many grains for the region"),
               std::string::npos);
 }
 
