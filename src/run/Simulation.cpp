@@ -178,10 +178,13 @@ void Simulation::setup() {
     // After read_restart, the saved forces are those of the step the uninterrupted run would
     // continue from; recomputing them (other velocities in the damping, Gear's corrected
     // positions) would change the run. Reused only when the deck changed nothing that matters.
+    // The same holds for a run that follows another (run() leaves its fingerprint): `run 6000`
+    // twice is then bit-identical to `run 12000`.
     bool resume = false;
     if (resume_fingerprint) {
         resume = *resume_fingerprint == restart::dynamics_fingerprint(*this);
-        if (!resume)
+        const bool after_run = run_last == step && run_last > run_first;
+        if (!resume && !after_run)
             out.both("  The state changed since read_restart: the forces are recomputed\n");
         resume_fingerprint.reset();
     }
@@ -479,6 +482,9 @@ void Simulation::run(long long n, bool pre, bool post) {
     }
     if (thermo.last_step != step) thermo.line(*this);
     for (auto& d : dumps) d->finish(); // the run's files are whole when it returns
+    // The next run continues from this step's forces, as after read_restart, unless the deck
+    // changes what drives the dynamics in between (setup compares the fingerprint).
+    resume_fingerprint = restart::dynamics_fingerprint(*this);
     const double seconds = progress.elapsed();
     const long long steps = step - run_first;
     out.both(fmt::format("Loop time of {:.6g} on 1 procs for {} steps with {} atoms\n\n", seconds,

@@ -7,6 +7,7 @@
 // the test's steps, dumps and time series start at 0 and eps1 = EDOT dt step.
 #include "api/Command.h"
 #include "input/Interpreter.h"
+#include "restart/Restart.h"
 #include "run/Simulation.h"
 
 #include <fmt/format.h>
@@ -29,10 +30,17 @@ void reset_timestep_command(Interpreter& in, const Args& args) {
             throw InputError("Cannot reset_timestep while fix '" + fix->id() +
                              "' (ave/time) is defined: its schedule is in absolute steps");
     const long long shift = n - sim.step;
+    // The step number is no change to the dynamics: a next run that would have reused the saved
+    // forces (after a run or read_restart) still does, under the new number.
+    const bool resumable =
+        sim.resume_fingerprint && *sim.resume_fingerprint == restart::dynamics_fingerprint(sim);
+    // A table of the current state keeps describing it under the new number; an older one
+    // describes a step that no longer exists by its number.
+    sim.contacts.step = sim.contacts.step == sim.step ? n : -1;
     sim.step = n;
     if (sim.neighbors.last_build_step >= 0) sim.neighbors.last_build_step += shift;
     sim.restart_schedule.last_step = -1;
-    sim.contacts.step = -1; // the table describes a step that no longer exists by that number
+    if (resumable) sim.resume_fingerprint = restart::dynamics_fingerprint(sim);
     ++sim.serial;
 }
 } // namespace
