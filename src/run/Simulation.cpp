@@ -1,6 +1,7 @@
 #include "run/Simulation.h"
 
 #include "core/Error.h"
+#include "grains/FiniteState.h"
 #include "restart/Restart.h"
 #include "restart/Signals.h"
 
@@ -177,10 +178,13 @@ void Simulation::setup() {
     // After read_restart, the saved forces are those of the step the uninterrupted run would
     // continue from; recomputing them (other velocities in the damping, Gear's corrected
     // positions) would change the run. Reused only when the deck changed nothing that matters.
+    // The same holds for a run that follows another (run() leaves its fingerprint): `run 6000`
+    // twice is then bit-identical to `run 12000`.
     bool resume = false;
     if (resume_fingerprint) {
         resume = *resume_fingerprint == restart::dynamics_fingerprint(*this);
-        if (!resume)
+        const bool after_run = run_last == step && run_last > run_first;
+        if (!resume && !after_run)
             out.both("  The state changed since read_restart: the forces are recomputed\n");
         resume_fingerprint.reset();
     }
@@ -188,11 +192,25 @@ void Simulation::setup() {
     if (!box.defined) throw InputError("Run command before the box is defined (create_box)");
     if (!pair && grains.count() > 0) throw InputError("Run with grains but no pair_style");
     if (dt <= 0.0) throw InputError("Run command before the timestep is set");
-    int integrated = 0;
-    for (auto& f : fixes) integrated += f->integrates() ? 1 : 0;
-    if (integrated == 0 && grains.count() > 0)
+    std::vector<const Fix*> integrators;
+    for (auto& f : fixes)
+        if (f->integrates()) integrators.push_back(f.get());
+    if (integrators.empty() && grains.count() > 0)
         out.warning("No fix integrates the grains: they will not move");
-    if (integrated > 1) out.warning("More than one fix integrates the grains");
+    // A grain in the groups of two integrating fixes would advance twice per step.
+    for (std::size_t a = 0; a < integrators.size(); ++a)
+        for (std::size_t b = a + 1; b < integrators.size(); ++b) {
+            const std::uint32_t both =
+                groups.bit(integrators[a]->group()) | groups.bit(integrators[b]->group());
+            for (std::size_t i = 0; i < grains.count(); ++i)
+                if ((grains.mask[i] & both) == both)
+                    throw InputError(fmt::format(
+                        "Fix {} ({}, group {}) and fix {} ({}, group {}) both integrate grain {}: "
+                        "each grain may be in the group of one integrating fix only",
+                        integrators[a]->id(), integrators[a]->style_name, integrators[a]->group(),
+                        integrators[b]->id(), integrators[b]->style_name, integrators[b]->group(),
+                        grains.tag[i]));
+        }
 
     const double tc = critical_timestep();
     if (tc > 0) {
@@ -269,7 +287,12 @@ void Simulation::step_once() {
         if (f->nevery <= 1 || step % f->nevery == 0) f->end_of_step();
     for (Fix* f : hook_[5])
         if (f->halt_requested()) stop_requested = true;
-    if (check_every > 0 && step % check_every == 0) check_state_or_save();
+    // Every step, at O(1) plus one pass over the velocities: walls that crossed or a state gone
+    // non-finite stop the run on the step it happens; the full check runs every check_every.
+    const bool walls_crossed = box.defined && !(box.wall[xlo].position < box.wall[xhi].position &&
+                                                box.wall[ylo].position < box.wall[yhi].position);
+    if (walls_crossed || !velocities_finite(grains) || (check_every > 0 && step % check_every == 0))
+        check_state_or_save();
 }
 
 void Simulation::check_state_or_save() {
@@ -293,9 +316,13 @@ void Simulation::check_state_or_save() {
     }
 }
 
-void Simulation::stop_on_signal(int signal) {
+void Simulation::stop_on_signal(int signal, bool in_run) {
     signals::clear_stop();
-    if (thermo.last_step != step) thermo.line(*this);
+    if (!box.defined) // between commands, before create_box: there is no state to save
+        throw RunError(fmt::format("Interrupted by {} at step {}; no simulation box yet, so no "
+                                   "restart file was written",
+                                   signals::name(signal), step));
+    if (in_run && thermo.last_step != step) thermo.line(*this);
     // Snapshots still being written complete before the exit; their failure joins the message.
     std::string unwritten;
     for (auto& d : dumps) {
@@ -324,6 +351,22 @@ void Simulation::output_step() {
 
 void Simulation::check_state() {
     const std::size_t n = grains.count();
+    if (box.defined) {
+        if (const std::string broken = non_finite_state(box, grains); !broken.empty())
+            throw RunError(fmt::format("Step {}: {}. Likely cause: the time step is too large for "
+                                       "the contact stiffness (dt = {:.4g} sqrt(m_min/k_n))",
+                                       step, broken, dt / std::max(critical_timestep(), 1e-300)));
+        for (int axis = 0; axis < 2; ++axis) {
+            const Wall& lo = box.wall[2 * axis];
+            const Wall& hi = box.wall[2 * axis + 1];
+            if (!(lo.position < hi.position))
+                throw RunError(fmt::format(
+                    "Step {}: walls {} ({:.6g}) and {} ({:.6g}) have crossed. Likely cause: a "
+                    "wall moved too fast (servo gain or maximum wall speed) or a strain rate "
+                    "that closes the box",
+                    step, Box::name(2 * axis), lo.position, Box::name(2 * axis + 1), hi.position));
+        }
+    }
     for (std::size_t i = 0; i < n; ++i) {
         const bool finite = std::isfinite(grains.x[i].x) && std::isfinite(grains.x[i].y) &&
                             std::isfinite(grains.v[i].x) && std::isfinite(grains.v[i].y) &&
@@ -439,6 +482,9 @@ void Simulation::run(long long n, bool pre, bool post) {
     }
     if (thermo.last_step != step) thermo.line(*this);
     for (auto& d : dumps) d->finish(); // the run's files are whole when it returns
+    // The next run continues from this step's forces, as after read_restart, unless the deck
+    // changes what drives the dynamics in between (setup compares the fingerprint).
+    resume_fingerprint = restart::dynamics_fingerprint(*this);
     const double seconds = progress.elapsed();
     const long long steps = step - run_first;
     out.both(fmt::format("Loop time of {:.6g} on 1 procs for {} steps with {} atoms\n\n", seconds,
