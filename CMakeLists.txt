@@ -12,7 +12,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(GRANULA_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
 option(GRANULA_WERROR "Treat warnings as errors" OFF)
-option(GRANULA_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+# Sanitizers, as -fsanitize takes them: e.g. address,undefined (ON means address,undefined).
+set(GRANULA_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+option(GRANULA_USE_LIBDEFLATE "Look for libdeflate (dump vtk's faster zlib compressor)" ON)
 option(GRANULA_TESTS "Build the test suite" ON)
 
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
@@ -23,13 +25,22 @@ find_package(ZLIB REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED) # dump vtk's background writer
 # dump vtk's `compression zlib`: libdeflate writes the same zlib format ~2x faster than zlib.
-find_package(PkgConfig)
-if(PkgConfig_FOUND)
-  pkg_check_modules(LIBDEFLATE IMPORTED_TARGET libdeflate)
+# Optional: without it (not found, or GRANULA_USE_LIBDEFLATE=OFF) zlib writes those blocks.
+set(GRANULA_LIBDEFLATE OFF)
+if(GRANULA_USE_LIBDEFLATE)
+  find_package(PkgConfig)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(LIBDEFLATE IMPORTED_TARGET libdeflate)
+  endif()
+  if(LIBDEFLATE_FOUND)
+    set(GRANULA_LIBDEFLATE ON)
+  endif()
 endif()
-if(NOT LIBDEFLATE_FOUND)
-  message(FATAL_ERROR "libdeflate not found (pkg-config libdeflate): dump vtk compresses with it. "
-                      "Install it with tools/setup (Debian package libdeflate-dev).")
+if(GRANULA_LIBDEFLATE)
+  message(STATUS "dump vtk: compression zlib by libdeflate ${LIBDEFLATE_VERSION}")
+else()
+  message(STATUS "dump vtk: libdeflate not used, compression zlib by zlib "
+                 "(install libdeflate-dev for a compressor ~2x faster)")
 endif()
 # IOCore: dump vtk's compressor derives from its vtkZLibDataCompressor.
 # compute s2's Delaunay triangulation (exact predicates). Header-only; Debian's config links GMP
@@ -51,16 +62,23 @@ endif()
 if(GRANULA_NATIVE)
   target_compile_options(granula_flags INTERFACE -march=native)
 endif()
+if(GRANULA_SANITIZE STREQUAL "ON" OR GRANULA_SANITIZE STREQUAL "TRUE")
+  set(GRANULA_SANITIZE address,undefined)
+elseif(GRANULA_SANITIZE STREQUAL "OFF" OR GRANULA_SANITIZE STREQUAL "FALSE")
+  set(GRANULA_SANITIZE "")
+endif()
 if(GRANULA_SANITIZE)
-  target_compile_options(granula_flags INTERFACE -fsanitize=address,undefined
+  message(STATUS "Sanitizers: ${GRANULA_SANITIZE}")
+  target_compile_options(granula_flags INTERFACE -fsanitize=${GRANULA_SANITIZE}
                                                  -fno-omit-frame-pointer -fno-sanitize-recover=all)
-  target_link_options(granula_flags INTERFACE -fsanitize=address,undefined)
+  target_link_options(granula_flags INTERFACE -fsanitize=${GRANULA_SANITIZE})
 endif()
 
 # The engine and interpreter.
 file(GLOB_RECURSE GRANULA_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 list(REMOVE_ITEM GRANULA_CORE_SOURCES ${PROJECT_SOURCE_DIR}/src/main.cpp)
-# src/output/vtk/ needs VTK and libdeflate: its own library, so the engine links neither.
+# src/output/vtk/ needs VTK (and libdeflate, when used): its own library, so the engine links
+# neither.
 set(GRANULA_VTK_SOURCES ${GRANULA_CORE_SOURCES})
 list(FILTER GRANULA_CORE_SOURCES EXCLUDE REGEX "/src/output/vtk/")
 list(FILTER GRANULA_VTK_SOURCES INCLUDE REGEX "/src/output/vtk/")
@@ -70,9 +88,23 @@ target_link_libraries(granula_core PUBLIC granula_flags fmt::fmt Eigen3::Eigen Z
 target_compile_definitions(granula_core PUBLIC GRANULA_VERSION="${PROJECT_VERSION}")
 
 # VTK helpers of dump vtk (the libdeflate compressor). The executables take the styles as objects,
-# so they link this library themselves.
-add_library(granula_vtk STATIC ${GRANULA_VTK_SOURCES})
-target_link_libraries(granula_vtk PUBLIC granula_core ${VTK_LIBRARIES} PkgConfig::LIBDEFLATE)
+# so they link this library themselves. GRANULA_HAVE_LIBDEFLATE (public: the styles and tests see
+# it) says whether DeflateCompressor is built.
+if(NOT GRANULA_LIBDEFLATE)
+  list(FILTER GRANULA_VTK_SOURCES EXCLUDE REGEX "/DeflateCompressor\\.cpp$")
+endif()
+if(GRANULA_VTK_SOURCES)
+  add_library(granula_vtk STATIC ${GRANULA_VTK_SOURCES})
+  set(GRANULA_VTK_SCOPE PUBLIC)
+else() # nothing to compile: only the usage requirements
+  add_library(granula_vtk INTERFACE)
+  set(GRANULA_VTK_SCOPE INTERFACE)
+endif()
+target_link_libraries(granula_vtk ${GRANULA_VTK_SCOPE} granula_core ${VTK_LIBRARIES})
+if(GRANULA_LIBDEFLATE)
+  target_link_libraries(granula_vtk ${GRANULA_VTK_SCOPE} PkgConfig::LIBDEFLATE)
+  target_compile_definitions(granula_vtk ${GRANULA_VTK_SCOPE} GRANULA_HAVE_LIBDEFLATE=1)
+endif()
 set_target_properties(granula_vtk PROPERTIES NO_SYSTEM_FROM_IMPORTED OFF)
 
 # Styles register themselves from their own files. They are an OBJECT library so that the linker

@@ -3,7 +3,9 @@
 #include "output/AtomicFile.h"
 #include "output/Outline.h"
 #include "run/Simulation.h"
+#ifdef GRANULA_HAVE_LIBDEFLATE
 #include "src/output/vtk/DeflateCompressor.h"
+#endif
 #include "styles/compute/contact_pairs.h"
 #include "styles/compute/coordination.h"
 #include "styles/compute/s2.h"
@@ -227,6 +229,15 @@ void VtkDump::parse_keywords(const Args& args, std::size_t first) {
 
 void VtkDump::init() {
     wait_for_writer(); // a failed snapshot is reported before the next run at the latest
+#ifndef GRANULA_HAVE_LIBDEFLATE
+    // Built without libdeflate: `compression zlib` is zlib's, as `zlib-classic`. Said once.
+    static bool told = false;
+    if (compressor_ == 1 && !told) {
+        told = true;
+        sim_.out.both("dump vtk: built without libdeflate, compression zlib uses zlib itself "
+                      "(the same format, about twice as slow)\n");
+    }
+#endif
     groupbit_ = sim_.groups.bit(group_);
     s2_ = nullptr;
     if (!s2_id_.empty()) {
@@ -660,13 +671,15 @@ void VtkDump::write_piece(vtkPolyData& data, const std::filesystem::path& path) 
         writer->SetIdTypeToInt32();
     if (compressor_ == 0) {
         writer->SetCompressorTypeToNone();
+#ifdef GRANULA_HAVE_LIBDEFLATE
     } else if (compressor_ == 1) {
         // zlib format by libdeflate; the file still names vtkZLibDataCompressor. One compressor
         // per dump, used only by the one thread writing its snapshot.
         if (!deflate_) deflate_ = vtkSmartPointer<DeflateCompressor>::New();
         deflate_->SetCompressionLevel(level_);
         writer->SetCompressor(deflate_);
-    } else {
+#endif
+    } else { // lz4, zlib-classic, and zlib when built without libdeflate
         compressor_ == 2 ? writer->SetCompressorTypeToLZ4() : writer->SetCompressorTypeToZLib();
         writer->SetCompressionLevel(level_);
     }

@@ -30,8 +30,9 @@
 // Keywords (dump_modify):
 //   segments N          chords per full circle for discs and clumps (default 32, at least 3)
 //   precision P         float32 (default) or float64 for points and real-valued data
-//   compression C       on (= zlib, default: zlib format written by libdeflate), zlib-classic
-//                       (the same format written by zlib), lz4, off (= none)
+//   compression C       on (= zlib, default: zlib format written by libdeflate, or by zlib in a
+//                       build without it), zlib-classic (the same format written by zlib), lz4,
+//                       off (= none)
 //   level L             compression level 1-9 (default 1: fastest)
 //   pad N               digits of the step number in file names (default 0: no padding)
 //   fields B ...        blocks to write, among grains contacts walls strain (default: grains
@@ -149,10 +150,13 @@ private:
     int segments_ = 32;
     int pad_ = 0;
     bool float64_ = false;
-    int compressor_ = 1; ///< 0 none, 1 zlib (libdeflate), 2 lz4, 3 zlib-classic (zlib)
+    /// 0 none, 1 zlib (libdeflate; zlib when built without it), 2 lz4, 3 zlib-classic (zlib)
+    int compressor_ = 1;
     int level_ = 1;
+#ifdef GRANULA_HAVE_LIBDEFLATE
     /// zlib's compressor: made on first use, then used only by the thread writing a snapshot.
     vtkSmartPointer<DeflateCompressor> deflate_;
+#endif
     bool sync_ = false; ///< dump_modify sync: fsync every file before its rename
     bool point_velocity_ = false;
     bool reset_reference_ = false;

@@ -2,8 +2,12 @@
 // vtkZLibDataCompressor, VTK's stock reader gives back every array bit for bit as a `compression
 // off` snapshot of the same state, and every compressed block is plain zlib (zlib's own
 // uncompress() restores the uncompressed file's bytes). The compressor itself: its class name,
-// its level mapping, and round trips through stock zlib in both directions.
+// its level mapping, and round trips through stock zlib in both directions. Built without
+// libdeflate, `compression zlib` is zlib's: the files are checked the same way, and the tests of
+// libdeflate's own bytes and of its compressor class are skipped.
+#ifdef GRANULA_HAVE_LIBDEFLATE
 #include "src/output/vtk/DeflateCompressor.h"
+#endif
 #include "styles/dump/vtk.h"
 #include "support/Scene.h"
 #include "support/TempDir.h"
@@ -162,9 +166,15 @@ TEST(VtkDumpDeflate, StockReaderGetsTheUncompressedSnapshotBitForBit) {
         expect_same_data(dir.path / "zlib64" / name, dir.path / "off64" / name);
     }
     EXPECT_EQ(compared, 6);
+#ifdef GRANULA_HAVE_LIBDEFLATE
     // Two different compressors of one format: the same arrays, other bytes.
     EXPECT_NE(bytes_of(dir.path / "zlib" / "s_grains.3.vtp"),
               bytes_of(dir.path / "zlib-classic" / "s_grains.3.vtp"));
+#else
+    // Without libdeflate, `zlib` is zlib-classic: the same bytes.
+    EXPECT_EQ(bytes_of(dir.path / "zlib" / "s_grains.3.vtp"),
+              bytes_of(dir.path / "zlib-classic" / "s_grains.3.vtp"));
+#endif
     // Compressed (level 1 here is ~1% larger than zlib's level 1 on this small scene: not
     // asserted either way).
     EXPECT_LT(fs::file_size(dir.path / "zlib" / "s_grains.3.vtp"),
@@ -227,12 +237,16 @@ TEST(VtkDumpDeflate, EveryBlockIsPlainZlibAndRestoresTheUncompressedBytes) {
             }
         }
     }
-    // Level 9 (libdeflate 12) is smaller than level 1.
+    // Level 9 (libdeflate 12, or zlib's 9) is smaller than level 1.
     EXPECT_LT(fs::file_size(best.file_for_step(VtkDump::grains_block, 0)),
               fs::file_size(zlib.file_for_step(VtkDump::grains_block, 0)));
 }
 
 TEST(VtkDumpDeflate, CompressorIsNamedZlibAndRoundTripsThroughStockZlib) {
+#ifndef GRANULA_HAVE_LIBDEFLATE
+    GTEST_SKIP() << "built without libdeflate (GRANULA_USE_LIBDEFLATE=OFF or not found): no "
+                    "DeflateCompressor to test";
+#else
     auto deflate = vtkSmartPointer<DeflateCompressor>::New();
     EXPECT_STREQ(deflate->GetClassName(), "vtkZLibDataCompressor");
     EXPECT_TRUE(deflate->IsA("vtkZLibDataCompressor"));
@@ -294,6 +308,7 @@ TEST(VtkDumpDeflate, CompressorIsNamedZlibAndRoundTripsThroughStockZlib) {
                                   out.size()),
               0u);
     deflate->GlobalWarningDisplayOn();
+#endif
 }
 
 } // namespace
