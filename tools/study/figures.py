@@ -59,8 +59,15 @@ def family_curves(samples, outdir, key, ylabel, name, scale=1.0):
     # The study's range of alpha (0 to 0.5), so that a colour means the same alpha in every figure.
     norm = matplotlib.colors.Normalize(vmin=min(0.0, min(alphas)), vmax=max(0.5, max(alphas)))
     cmap = plt.get_cmap(CMAP)
-    fig, axes = plt.subplots(1, len(present), figsize=(4.2 * len(present) + 1, 3.8), squeeze=False)
-    for ax, fam in zip(axes[0], present):
+    # two columns at most (clumps | hexagons), so that the panels keep room for their labels
+    ncol = min(2, len(present))
+    nrow = (len(present) + ncol - 1) // ncol
+    fig, axes = plt.subplots(nrow, ncol, figsize=(5.2 * ncol + 1.2, 3.9 * nrow), squeeze=False,
+                             layout="constrained")
+    flat = axes.ravel()
+    for ax in flat[len(present):]:
+        ax.set_visible(False)
+    for ax, fam in zip(flat, present):
         for key3 in sorted(k for k in groups if k[:2] == fam):
             members = groups[key3]
             grid, m, s = mean_curve(members, key)
@@ -74,7 +81,7 @@ def family_curves(samples, outdir, key, ylabel, name, scale=1.0):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
-    fig.colorbar(sm, ax=axes[0].tolist(), label="α")
+    fig.colorbar(sm, ax=flat.tolist(), label="α", shrink=0.8)
     return save(fig, outdir, name)
 
 
@@ -218,28 +225,35 @@ def s2_curves(samples, outdir, per_family=2):
 
 
 def strain_maps(samples, outdir, notes=None):
-    """I_d per Delaunay triangle at the end of one dense and one loose sample (the first of each
-    with vtk/sample_strain files), drawn at the grain-centre positions the snapshot stores."""
+    """I_d per Delaunay triangle at the end of a sample of each (shape, state) present (the
+    largest alpha, the first seed, with vtk/sample_strain files: dense clumps, dense polygons,
+    loose clumps, loose polygons), drawn at the grain-centre positions the snapshot stores."""
     notes = notes if notes is not None else []
     picks = []
     for state in ("dense", "loose"):
-        cands = [(r, ex) for r, ex in samples if r["state"] == state]
-        cands.sort(key=lambda s: (s[0]["shape"], -s[0]["alpha"], s[0]["seed"]))
-        for r, ex in cands:
-            path = ex.get("path")
-            if path and os.path.isdir(os.path.join(path, "vtk")):
-                try:
-                    picks.append((r, readers.read_strain_map(path)))
-                    break
-                except (FileNotFoundError, ValueError) as err:
-                    notes.append(f"strain map: {r['tag']}: {err}")
-        else:
-            notes.append(f"strain map: no {state} sample with strain snapshots")
+        for shape in ("clump", "hexagon"):
+            cands = [(r, ex) for r, ex in samples if r["state"] == state and r["shape"] == shape]
+            cands.sort(key=lambda s: (-s[0]["alpha"], s[0]["seed"]))
+            for r, ex in cands:
+                path = ex.get("path")
+                if path and os.path.isdir(os.path.join(path, "vtk")):
+                    try:
+                        picks.append((r, readers.read_strain_map(path)))
+                        break
+                    except (FileNotFoundError, ValueError) as err:
+                        notes.append(f"strain map: {r['tag']}: {err}")
+            else:
+                if cands:
+                    notes.append(f"strain map: no {shape} {state} sample with strain snapshots")
     if not picks:
         return []
-    fig, axes = plt.subplots(1, len(picks), figsize=(6.2 * len(picks), 5), squeeze=False,
+    ncol = min(2, len(picks))
+    nrow = (len(picks) + ncol - 1) // ncol
+    fig, axes = plt.subplots(nrow, ncol, figsize=(6.2 * ncol, 5 * nrow), squeeze=False,
                              layout="constrained")
-    for ax, (r, (xy, tris, idd, step)) in zip(axes[0], picks):
+    for ax in axes.ravel()[len(picks):]:
+        ax.set_visible(False)
+    for ax, (r, (xy, tris, idd, step)) in zip(axes.ravel(), picks):
         # the scale stops at the 98th percentile: a few triangles at the walls would otherwise
         # take the whole colour range and hide the bands (the bar's arrow marks the clipped)
         tpc = ax.tripcolor(xy[:, 0], xy[:, 1], tris, facecolors=idd, cmap="inferno",
