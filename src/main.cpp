@@ -170,9 +170,12 @@ int main(int argc, char** argv) {
     bool screen_is_stdout = true;
     auto report = [&](const std::string& text) {
         const std::string line = "ERROR: " + printable(text) + "\n";
-        out.both(line);
-        out.flush();
-        if (!screen_is_stdout) std::cerr << line << std::flush;
+        try {
+            out.both(line);
+            out.flush();
+        } catch (const std::exception&) { // a stream failing now: standard error still tells
+        }
+        if (!screen_is_stdout || out.screen_lost()) std::cerr << line << std::flush;
     };
     try {
         if (!options.screen.empty()) {
@@ -207,6 +210,7 @@ int main(int argc, char** argv) {
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         out.both("Total wall time: " + wall_time(seconds) + "\n");
+        out.flush(); // the last text lost is an error too
     } catch (const QuitRequest& q) {
         status = q.status;
     } catch (const LocatedError& e) {
@@ -220,6 +224,11 @@ int main(int argc, char** argv) {
         report("unknown error");
         status = 1;
     }
-    out.flush();
+    try {
+        out.flush();
+    } catch (const std::exception& e) { // after quit: the log may still fail
+        report(e.what());
+        if (status == 0) status = 1;
+    }
     return status;
 }

@@ -100,6 +100,8 @@ void Interpreter::run_source(Source& source) {
             // its next command, and stops as a run does.
             if (const int signal = signals::pending_stop()) sim_->stop_on_signal(signal, false);
             execute(line->text, true);
+            // a log or screen that cannot be written fails at the line that wrote to it
+            out_.flush();
         } catch (const LocatedError&) {
             throw;
         } catch (const QuitRequest&) {

@@ -107,6 +107,7 @@ void print_command(Interpreter& in, const Args& args) {
                          "[screen yes/no] [universe yes/no]");
     const std::string text = in.substitute(args[0], false);
     std::unique_ptr<std::ofstream> file;
+    std::string file_name;
     bool screen = true, universe = false;
     for (std::size_t k = 1; k < args.size(); k += 2) {
         const std::string& key = args[k];
@@ -123,6 +124,7 @@ void print_command(Interpreter& in, const Args& args) {
                                                    key == "file" ? std::ios::trunc : std::ios::app);
             if (!*file)
                 throw InputError("Cannot open print file '" + value + "': " + std::strerror(errno));
+            file_name = value;
         } else if (key == "screen") {
             screen = parse_bool(value, "print screen");
         } else {
@@ -131,7 +133,14 @@ void print_command(Interpreter& in, const Args& args) {
     }
     Output& out = in.output();
     if (screen) out.both(text + "\n");
-    if (file) *file << text << '\n';
+    if (file) {
+        errno = 0;
+        *file << text << '\n';
+        file->close(); // the text reaches the file here: a full disk shows now, not never
+        if (file->fail())
+            throw RunError("Cannot write print file '" + file_name +
+                           "': " + (errno != 0 ? std::strerror(errno) : "input/output error"));
+    }
     // one partition: the universe screen and log are the screen and log (LAMMPS prints twice)
     if (universe) out.both(text + "\n");
 }

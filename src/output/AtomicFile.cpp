@@ -2,9 +2,11 @@
 
 #include "core/Error.h"
 
-#include <cstdio>
+#include <cerrno>
+#include <cstring>
 #include <system_error>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace granula {
@@ -43,18 +45,38 @@ void AtomicFile::commit() {
     committed_ = true;
 }
 
+std::string AtomicFile::failure(const std::string& what, int error) const {
+    return "Cannot write '" + target_.string() + "': " + what + " '" + temp_.string() +
+           "': " + (error != 0 ? std::strerror(error) : "input/output error") + " (any previous '" +
+           target_.filename().string() + "' is left as it was)";
+}
+
 void write_file_atomically(const std::filesystem::path& target, std::string_view content,
                            Durability durability) {
     AtomicFile file(target);
-    std::FILE* f = std::fopen(file.temp_path().c_str(), "wb");
-    if (!f) throw RunError("Cannot open '" + file.temp_path().string() + "' for writing");
-    const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+    // POSIX calls rather than stdio: each failure is seen where it happens, with its errno.
+    const int fd = ::open(file.temp_path().c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) throw RunError(file.failure("cannot create", errno));
+    auto fail = [&](const char* what) {
+        const int error = errno;
+        ::close(fd);
+        throw RunError(file.failure(what, error));
+    };
+    const char* data = content.data();
+    std::size_t left = content.size();
+    while (left > 0) {
+        const ssize_t n = ::write(fd, data, left);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            if (n == 0) errno = ENOSPC; // write(2) makes no progress only when out of room
+            fail("cannot write");
+        }
+        data += n;
+        left -= static_cast<std::size_t>(n);
+    }
     // fsync before the rename: after a power cut the new name never points at missing data.
-    const bool synced = durability == Durability::process_crash ||
-                        (std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0);
-    const bool closed = std::fclose(f) == 0;
-    if (!ok || !synced || !closed)
-        throw RunError("Cannot write '" + file.temp_path().string() + "'");
+    if (durability == Durability::power_loss && ::fsync(fd) != 0) fail("cannot sync");
+    if (::close(fd) != 0) throw RunError(file.failure("cannot close", errno));
     file.commit();
 }
 

@@ -27,6 +27,9 @@ public:
     const std::filesystem::path& target() const { return target_; }
     /// Renames the temporary file over the target; throws RunError naming both on failure.
     void commit();
+    /// The message of a failed write: the target, `what` failed on the temporary file, the
+    /// system's reason for `error` (an errno), and that the previous target is untouched.
+    std::string failure(const std::string& what, int error) const;
 
 private:
     std::filesystem::path target_, temp_;

@@ -21,9 +21,11 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <climits>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <fmt/format.h>
 #include <limits>
@@ -671,11 +673,21 @@ void VtkDump::write_piece(vtkPolyData& data, const std::filesystem::path& path) 
         compressor_ == 2 ? writer->SetCompressorTypeToLZ4() : writer->SetCompressorTypeToZLib();
         writer->SetCompressionLevel(level_);
     }
+    errno = 0;
     const int ok = writer->Write();
+    const int error = errno; // the failed write(2)'s reason, before anything else runs
     const unsigned long code = writer->GetErrorCode();
-    if (ok != 1 || code != vtkErrorCode::NoError)
-        throw RunError("dump vtk: cannot write '" + path.string() +
-                       "': " + vtkErrorCode::GetStringFromErrorCode(code));
+    if (ok != 1 || code != vtkErrorCode::NoError) {
+        // VTK names a failed stream "OutOfDiskSpaceError" whatever the cause: the system's
+        // reason says what happened, VTK's code only what VTK guessed.
+        std::string reason = error != 0 ? std::strerror(error)
+                             : code == vtkErrorCode::OutOfDiskSpaceError
+                                 ? std::strerror(ENOSPC)
+                                 : vtkErrorCode::GetStringFromErrorCode(code);
+        throw RunError("dump vtk: cannot write '" + path.string() + "' (via '" +
+                       file.temp_path().filename().string() + "'): " + reason + " (any previous '" +
+                       path.filename().string() + "' is left as it was)");
+    }
     // With `sync yes`, on disk before the rename, so that after a power cut the series never
     // names a hollow file. Without it, the rename alone keeps a killed run's series whole.
     if (sync_) {

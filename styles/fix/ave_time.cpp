@@ -23,6 +23,7 @@
 #include "output/AtomicFile.h"
 #include "run/Simulation.h"
 
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <deque>
@@ -286,6 +287,7 @@ private:
 
     void sample() {
         const std::size_t nv = values_.size();
+        errno = 0;
         if (!vector_mode_) {
             for (std::size_t k = 0; k < nv; ++k) sum_[k] += value_now(values_[k]);
             return;
@@ -324,7 +326,9 @@ private:
         if (!file_)
             throw InputError("Cannot open fix ave/time file '" + name +
                              "' for writing: " + std::strerror(errno));
+        file_name_ = name;
         std::FILE* f = file_.get();
+        errno = 0;
         std::fprintf(f, "%s\n",
                      title_[0].empty() ? ("# Time-averaged data for fix " + id_).c_str()
                                        : title_[0].c_str());
@@ -339,13 +343,23 @@ private:
             std::fprintf(f, "%s\n",
                          title_[2].empty() ? ("# Row" + names).c_str() : title_[2].c_str());
         }
-        std::fflush(f);
+        check_written(f);
+    }
+
+    /// After the text of one output: a full disk stops the run, naming the file and the reason.
+    void check_written(std::FILE* f) {
+        if (std::fflush(f) == 0 && !std::ferror(f)) return;
+        const int error = errno;
+        file_.reset(); // closed: the lines before stay, no half line follows them
+        throw RunError("fix ave/time '" + id_ + "': cannot write file '" + file_name_ +
+                       "': " + (error != 0 ? std::strerror(error) : "input/output error"));
     }
 
     void write_line(long long step) {
         std::FILE* f = file_.get();
         if (!f) return;
         const std::size_t nv = values_.size();
+        errno = 0;
         if (!vector_mode_) {
             std::fprintf(f, "%lld", step);
             for (std::size_t k = 0; k < nv; ++k) std::fprintf(f, " %g", out_[k]);
@@ -358,8 +372,7 @@ private:
                 std::fprintf(f, "\n");
             }
         }
-        if (std::fflush(f) != 0)
-            throw RunError("fix ave/time '" + id_ + "': cannot write its file");
+        check_written(f);
     }
 
     long long nevery_ = 1, nrepeat_ = 1, nfreq_ = 1, start_ = 0, window_ = 0;
@@ -373,6 +386,7 @@ private:
     std::deque<std::vector<double>> history_;
     bool have_output_ = false;
     std::unique_ptr<std::FILE, FileCloser> file_;
+    std::string file_name_;
 };
 
 } // namespace granula
