@@ -52,15 +52,26 @@ public:
         return v;
     }
     template <class T> void value(T& v) { v = value<T>(); }
-    template <class T> void vector(std::vector<T>& v) {
+    /// A count of `what` (items of at least `min_bytes` each, all still to be read), refused
+    /// before anything is allocated when the rest of the data cannot hold that many: an edited
+    /// count must not become a huge allocation, nor a loop reading past the end.
+    std::uint64_t count(std::size_t min_bytes, const char* what) {
         const auto n = value<std::uint64_t>();
-        if (n > (size_ - pos_) / sizeof(T)) throw InputError("restart data is truncated");
+        const std::size_t left = size_ - pos_;
+        if (min_bytes > 0 && n > left / min_bytes)
+            throw InputError("the count of " + std::string(what) + " is " + std::to_string(n) +
+                             ", too large: the " + std::to_string(left) +
+                             " bytes of state left hold at most " +
+                             std::to_string(left / min_bytes) + " (an edited or corrupt file)");
+        return n;
+    }
+    template <class T> void vector(std::vector<T>& v, const char* what = "array elements") {
+        const auto n = count(sizeof(T), what);
         v.resize(n);
         if (n) bytes(v.data(), n * sizeof(T));
     }
     std::string string() {
-        const auto n = value<std::uint64_t>();
-        if (n > size_ - pos_) throw InputError("restart data is truncated");
+        const auto n = count(1, "characters of a string");
         std::string s(data_ + pos_, n);
         pos_ += n;
         return s;

@@ -191,7 +191,7 @@ template <class T> T get(const char* p) {
 // --- reading ---------------------------------------------------------------------------------
 
 Args read_args(BinaryReader& r) {
-    const auto n = r.value<std::uint64_t>();
+    const auto n = r.count(8, "arguments of a command"); // each one a string
     Args args;
     for (std::uint64_t k = 0; k < n; ++k) args.push_back(r.string());
     return args;
@@ -226,7 +226,8 @@ void load_payload(Simulation& sim, const char* data, std::size_t size) {
     }
 
     Shapes& shapes = sim.shapes;
-    const auto nshapes = r.value<std::uint64_t>();
+    // a shape: its name (8 bytes at least), kind, five doubles and two ints
+    const auto nshapes = r.count(8 + 1 + 5 * 8 + 2 * 4, "shapes");
     std::vector<ShapeInfo> infos;
     for (std::uint64_t s = 0; s < nshapes; ++s) {
         ShapeInfo info;
@@ -264,7 +265,7 @@ void load_payload(Simulation& sim, const char* data, std::size_t size) {
     }
 
     Grains& g = sim.grains;
-    r.vector(g.x);
+    r.vector(g.x, "grains");
     const std::size_t n = g.x.size();
     r.vector(g.v);
     r.vector(g.theta);
@@ -319,7 +320,7 @@ void load_payload(Simulation& sim, const char* data, std::size_t size) {
     for (std::size_t k = 1; k < groups.size(); ++k)
         if (groups[k].empty()) restored.remove("\x01hole" + std::to_string(k));
     sim.groups = restored;
-    const auto nregions = r.value<std::uint64_t>();
+    const auto nregions = r.count(8 + 4 * 8, "regions"); // a name and four doubles
     for (std::uint64_t k = 0; k < nregions; ++k) {
         const std::string name = r.string();
         Region region;
@@ -358,7 +359,7 @@ void load_payload(Simulation& sim, const char* data, std::size_t size) {
         const Args args = read_args(r);
         sim.pair = PairRegistry::instance().get(style, "pair style")(sim, args);
         sim.pair_style = style;
-        const auto lines = r.value<std::uint64_t>();
+        const auto lines = r.count(8, "pair_coeff lines");
         for (std::uint64_t k = 0; k < lines; ++k) {
             const Args line = read_args(r);
             sim.pair->coeff(line);
@@ -377,7 +378,8 @@ void load_payload(Simulation& sim, const char* data, std::size_t size) {
         std::vector<char> blob;
     };
     std::vector<SavedFix> fixes;
-    const auto nfixes = r.value<std::uint64_t>();
+    // a fix: id, group, style, arguments (8 bytes each at least), nevery, state
+    const auto nfixes = r.count(4 * 8 + 4 + 8, "fixes");
     for (std::uint64_t k = 0; k < nfixes; ++k) {
         SavedFix f;
         f.id = r.string();
@@ -389,7 +391,7 @@ void load_payload(Simulation& sim, const char* data, std::size_t size) {
         fixes.push_back(std::move(f));
     }
 
-    const auto ncomputes = r.value<std::uint64_t>();
+    const auto ncomputes = r.count(4 * 8 + 8, "computes"); // as a fix, without nevery
     for (std::uint64_t k = 0; k < ncomputes; ++k) {
         const std::string id = r.string(), group = r.string(), style = r.string();
         const Args args = read_args(r);
@@ -412,8 +414,8 @@ void load_payload(Simulation& sim, const char* data, std::size_t size) {
     ContactTable& t = sim.contacts;
     t.record = r.value<std::uint8_t>() != 0;
     t.step = r.value<std::int64_t>();
-    const auto npoints = r.value<std::uint64_t>();
-    if (npoints > size) throw InputError("the contact table count is impossible");
+    // a point: i, j, feature, x, n, overlap, fn, ft, type, points_in_pair, sliding
+    const auto npoints = r.count(3 * 4 + 2 * 16 + 3 * 8 + 3, "contact points");
     t.points.resize(npoints);
     for (ContactPoint& p : t.points) {
         p.i = r.value<std::int32_t>();

@@ -1323,7 +1323,7 @@ void PolygonShadowPair::read_state(BinaryReader& r) {
     saved_springs_.clear();
     saved_states_.clear();
     for (int part = 0; part < 2; ++part) {
-        const auto count = r.value<std::uint64_t>();
+        const auto count = r.count(2 * 4, "polygon/shadow springs");
         for (std::uint64_t k = 0; k < count; ++k) {
             SavedSpring s;
             r.value(s.tag_i);
@@ -1337,7 +1337,7 @@ void PolygonShadowPair::read_state(BinaryReader& r) {
             saved_springs_.push_back(s);
         }
     }
-    const auto states = r.value<std::uint64_t>();
+    const auto states = r.count(2 * 4, "polygon/shadow contact states");
     for (std::uint64_t k = 0; k < states; ++k) {
         SavedState s;
         r.value(s.tag_i);
