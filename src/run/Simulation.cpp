@@ -28,6 +28,50 @@ void remove_by_id(std::vector<std::unique_ptr<T>>& list, const std::string& id, 
         throw InputError(std::string("Could not find ") + kind + " ID '" + id + "'");
     list.erase(it);
 }
+
+/// Overlaps deeper than this fraction of the smaller grain's bounding radius are reported at a
+/// run's setup: a sound packing never reaches them (the study's, at kappa 1000, overlap ~0.1%).
+constexpr double start_overlap_limit = 0.05;
+
+/// Reads the contact points of the setup's force computation: the pairs of grains, and the grains
+/// against a wall, whose deepest point exceeds start_overlap_limit. One warning for each kind.
+void warn_start_overlaps(const Simulation& sim) {
+    const Grains& g = sim.grains;
+    auto bound = [&](int i) { return g.size[i] * sim.shapes[g.shape[i]].bounding_radius; };
+    struct Worst {
+        std::vector<std::pair<int, int>> deep; // the pairs (i, j) with a deep point
+        double relative = 0.0, overlap = 0.0;
+        int i = -1, j = -1;
+    } grains, walls;
+    for (const ContactPoint& c : sim.contacts.points) {
+        const double r = c.with_wall() ? bound(c.i) : std::min(bound(c.i), bound(c.j));
+        if (!(r > 0) || c.overlap <= start_overlap_limit * r) continue;
+        Worst& w = c.with_wall() ? walls : grains;
+        w.deep.emplace_back(std::min(c.i, c.j), std::max(c.i, c.j));
+        if (c.overlap / r > w.relative) {
+            w.relative = c.overlap / r;
+            w.overlap = c.overlap;
+            w.i = c.i;
+            w.j = c.j;
+        }
+    }
+    for (Worst* w : {&grains, &walls}) {
+        if (w->deep.empty()) continue;
+        std::sort(w->deep.begin(), w->deep.end());
+        const auto pairs = std::unique(w->deep.begin(), w->deep.end()) - w->deep.begin();
+        static constexpr const char* side[4] = {"xlo", "xhi", "ylo", "yhi"};
+        const std::string what = w == &grains ? fmt::format("{} pairs of grains overlap", pairs)
+                                              : fmt::format("{} grains overlap a wall", pairs);
+        const std::string worst =
+            w == &grains ? fmt::format("grains {} and {}", g.tag[w->i], g.tag[w->j])
+                         : fmt::format("grain {} and wall {}", g.tag[w->i], side[-1 - w->j]);
+        sim.out.warning(fmt::format(
+            "Step {}: {} by more than {:g}% of the smaller bounding radius at the start of the "
+            "run; the worst, {}, by {:.4g} m ({:.3g} of the radius). Likely cause: grains "
+            "placed on top of each other or outside the walls (set, read_data, create_grains)",
+            sim.step, what, 100 * start_overlap_limit, worst, w->overlap, w->relative));
+    }
+}
 } // namespace
 
 Fix* Simulation::find_fix(const std::string& id) const {
@@ -238,7 +282,15 @@ void Simulation::setup() {
         w.contacts = 0;
     }
     ++serial;
-    if (pair) pair->compute();
+    // The setup's contact points are always recorded, for the start-overlap check (once per
+    // run, never per step).
+    contacts.record = true;
+    if (pair) {
+        pair->compute();
+        warn_start_overlaps(*this);
+    }
+    contacts.record = contacts_wanted_;
+    if (!contacts_wanted_) contacts.clear();
     for (Fix* f : hook_[3]) f->post_force(); // forces complete at the start, as LAMMPS's setup
     for (auto& f : fixes) f->setup();
     needs_setup_ = false;

@@ -82,6 +82,18 @@ void create_single(Interpreter& in, const Args& args) {
     if (!(size > 0) || !(density > 0))
         throw InputError("create_grains: size and density must be positive");
     const int shape = resolve_shape(sim.shapes, args[4], alpha, has_alpha);
+    if (sim.box.defined) {
+        // As LAMMPS's create_atoms single, a grain outside the box is refused; here also one whose
+        // bounding circle crosses a wall (it would start deep in that wall).
+        const double r = size * sim.shapes[shape].bounding_radius;
+        const double x0 = sim.box.wall[xlo].position, x1 = sim.box.wall[xhi].position;
+        const double y0 = sim.box.wall[ylo].position, y1 = sim.box.wall[yhi].position;
+        if (!(x.x - r >= x0 && x.x + r <= x1 && x.y - r >= y0 && x.y + r <= y1))
+            throw InputError(fmt::format(
+                "create_grains single: a grain at ({:.6g}, {:.6g}) with bounding radius {:.4g} is "
+                "not inside the box [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}]",
+                x.x, x.y, r, x0, x1, y0, y1));
+    }
     add_grain(sim, x, angle, shape, size, density, next_tag(sim.grains));
     sim.neighbors.invalidate();
 }
@@ -123,6 +135,14 @@ void create_grains_command(Interpreter& in, const Args& args) {
             if (it == sim.regions.end())
                 throw InputError("create_grains region '" + v + "' does not exist");
             region = it->second;
+            const Box& b = sim.box;
+            if (region.xlo >= b.wall[xhi].position || region.xhi <= b.wall[xlo].position ||
+                region.ylo >= b.wall[yhi].position || region.yhi <= b.wall[ylo].position)
+                throw InputError(fmt::format(
+                    "create_grains: region '{}' [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] is wholly "
+                    "outside the box [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}]",
+                    v, region.xlo, region.xhi, region.ylo, region.yhi, b.wall[xlo].position,
+                    b.wall[xhi].position, b.wall[ylo].position, b.wall[yhi].position));
         } else
             unknown_keyword(w, "create_grains",
                             "shape alpha radius area_ratio density seed region attempts");

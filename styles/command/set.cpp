@@ -59,7 +59,19 @@ void set_command(Interpreter& in, const Args& args) {
                 unknown_keyword(w, "set", "x y angle vx vy omega mu density size");
         }
     }
-    if (moved) sim.neighbors.invalidate();
+    if (moved && sim.box.defined) {
+        const Box& b = sim.box;
+        for (std::size_t i : rows) {
+            const Vec2 p = g.x[i];
+            if (!(p.x >= b.wall[xlo].position && p.x <= b.wall[xhi].position &&
+                  p.y >= b.wall[ylo].position && p.y <= b.wall[yhi].position))
+                throw InputError(fmt::format(
+                    "set: grain {} at ({:.6g}, {:.6g}) is outside the box [{:.6g}, {:.6g}] x "
+                    "[{:.6g}, {:.6g}]",
+                    g.tag[i], p.x, p.y, b.wall[xlo].position, b.wall[xhi].position,
+                    b.wall[ylo].position, b.wall[yhi].position));
+        }
+    }
     in.output().both(fmt::format("Setting grain values ...\n  {} settings made\n", rows.size()));
 }
 } // namespace
