@@ -69,8 +69,12 @@ elseif(GRANULA_SANITIZE STREQUAL "OFF" OR GRANULA_SANITIZE STREQUAL "FALSE")
 endif()
 if(GRANULA_SANITIZE)
   message(STATUS "Sanitizers: ${GRANULA_SANITIZE}")
+  # The instrumentation defeats GCC's flow analysis: with -Werror, GCC 12 reports
+  # maybe-uninitialized inside libstdc++'s own std::regex/std::function under -fsanitize=address
+  # (GCC's manual warns of such false positives). The Release build keeps the warning as an error.
   target_compile_options(granula_flags INTERFACE -fsanitize=${GRANULA_SANITIZE}
-                                                 -fno-omit-frame-pointer -fno-sanitize-recover=all)
+                                                 -fno-omit-frame-pointer -fno-sanitize-recover=all
+                                                 -Wno-maybe-uninitialized)
   target_link_options(granula_flags INTERFACE -fsanitize=${GRANULA_SANITIZE})
 endif()
 
