@@ -455,8 +455,28 @@ private:
             }
             return never;
         }
-        if (name == "ramp" || name == "vdisplace" || name == "swiggle" || name == "cwiggle")
-            throw InputError("Cannot use " + name + " in variable formula between runs");
+        if (name == "ramp" || name == "vdisplace" || name == "swiggle" || name == "cwiggle") {
+            // LAMMPS's definitions, from the run's first step (update->beginstep)
+            const auto run = ctx_ ? ctx_->run_window() : std::nullopt;
+            if (!run) throw InputError("Cannot use " + name + " in variable formula between runs");
+            const double since = current_step() - run->first_step;
+            if (name == "ramp") {
+                need(2);
+                const double span = run->last_step - run->first_step;
+                return a[0] + (a[1] - a[0]) * (span > 0 ? since / span : 0.0);
+            }
+            if (name == "vdisplace") {
+                need(2);
+                return a[0] + a[1] * run->dt * since;
+            }
+            need(3);
+            if (a[2] == 0.0)
+                throw InputError("Invalid math function in variable formula: " + name +
+                                 "(x,y,z) needs a period z != 0");
+            const double phase = 2.0 * M_PI / a[2] * run->dt * since;
+            return name == "swiggle" ? a[0] + a[1] * std::sin(phase)
+                                     : a[0] + a[1] * (1.0 - std::cos(phase));
+        }
         throw InputError("Invalid math/group/special function '" + name +
                          "()' in variable formula '" + s_ + "'");
     }

@@ -32,6 +32,12 @@ public:
     virtual std::optional<double> keyword(const std::string& name) = 0;
     /// The step stagger(), logfreq() and stride() work from (allowed before a box exists).
     virtual double current_step() { return keyword("step").value_or(0.0); }
+    /// The run in progress, for ramp(), vdisplace(), swiggle() and cwiggle(): its first and last
+    /// steps and the time step; nullopt between runs (LAMMPS refuses them there).
+    struct RunWindow {
+        double first_step, last_step, dt;
+    };
+    virtual std::optional<RunWindow> run_window() { return std::nullopt; }
 };
 
 /// Evaluates an equal-style formula. `context` may be null (then c_, f_ and thermo keywords are

@@ -273,4 +273,10 @@ double Interpreter::current_step() {
     return static_cast<double>(sim_->step);
 }
 
+std::optional<ExpressionContext::RunWindow> Interpreter::run_window() {
+    if (!sim_->running) return std::nullopt;
+    return RunWindow{static_cast<double>(sim_->run_first), static_cast<double>(sim_->run_last),
+                     sim_->dt};
+}
+
 } // namespace granula

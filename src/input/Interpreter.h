@@ -91,6 +91,7 @@ private:
     double reference(char kind, const std::string& id, int index) override;
     std::optional<double> keyword(const std::string& name) override;
     double current_step() override;
+    std::optional<RunWindow> run_window() override;
 
     Output& out_;
     std::unique_ptr<Simulation> sim_;

@@ -491,12 +491,19 @@ void Simulation::check_state() {
 
 void Simulation::run(long long n, bool pre, bool post) {
     if (n < 0) throw InputError("Invalid run length " + std::to_string(n));
+    // The run's window is known before its setup, whose fixes may evaluate ramp() (LAMMPS sets
+    // update->beginstep and endstep first too).
+    run_first = step;
+    run_last = step + n;
+    running = true;
+    struct EndOfRun {
+        bool& flag;
+        ~EndOfRun() { flag = false; }
+    } end_of_run{running};
     if (pre || needs_setup_)
         setup();
     else
         init();
-    run_first = step;
-    run_last = step + n;
     stop_requested = false;
     for (auto& f : fixes) f->clear_halt();
     // The progress line follows the first fix halt with an ordering condition, else the first

@@ -71,6 +71,8 @@ public:
     /// it.
     long long serial = 0;
     long long run_first = 0, run_last = 0; ///< steps of the current run (for thermo/progress)
+    /// Inside `run` (its setup included): ramp() and the other run functions may be evaluated.
+    bool running = false;
 
     /// Runs n steps (`run N`); `upto` makes N the last step rather than a count.
     void run(long long n, bool pre = true, bool post = true);
