@@ -35,6 +35,20 @@ struct ProtocolDeck {
         return "no error";
     }
 
+    /// One disc (radius 0.05 m) in the middle of a 1 m box of four walls, frictional clump pair
+    /// style, velocity Verlet at time step `dt`: the smallest scene a run can have.
+    void one_disc(double dt) {
+        run("units si");
+        run("dimension 2");
+        run("region box block 0 1 0 1");
+        run("create_box box");
+        run("create_grains single 0.5 0.5 shape disc size 0.05 density 2000");
+        run("pair_style clump");
+        run("pair_coeff * * kn 1e6 mu 0.5 damping 0.1");
+        run(fmt::format("timestep {:.17g}", dt));
+        run("fix move all verlet");
+    }
+
     /// A loose random sample: `n` grains (shape disc, or clump with alpha) with ex-circle areas
     /// uniform in [pi rm^2, 9 pi rm^2], bounding circles filling the fraction `fill` of a square
     /// box of four walls; frictionless unless `mu` > 0, contact damping `zeta`, time step 0.1 of

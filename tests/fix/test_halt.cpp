@@ -13,21 +13,9 @@
 namespace granula::test {
 namespace {
 
-void one_disc(ProtocolDeck& d) {
-    d.run("units si");
-    d.run("dimension 2");
-    d.run("region box block 0 1 0 1");
-    d.run("create_box box");
-    d.run("create_grains single 0.5 0.5 shape disc size 0.05 density 2000");
-    d.run("pair_style clump");
-    d.run("pair_coeff * * kn 1e6 mu 0.5 damping 0.1");
-    d.run("timestep 1e-5");
-    d.run("fix move all verlet");
-}
-
 TEST(FixHalt, RunEndsOnTheFirstCheckedStepWhereTheConditionHolds) {
     ProtocolDeck d;
-    one_disc(d);
+    d.one_disc(1e-5);
     d.run("variable s equal step");
     d.run("fix stop all halt 10 v_s >= 35 error continue");
     d.run("run 1000");
@@ -52,7 +40,7 @@ TEST(FixHalt, ConditionOnAThermoKeywordAndEveryOperator) {
                                                              // nonzero
     for (const Case& c : cases) {
         ProtocolDeck d;
-        one_disc(d);
+        d.one_disc(1e-5);
         d.run(
             fmt::format("fix stop all halt 4 step {} {} error continue message no", c.op, c.value));
         d.run("run 100");
@@ -62,7 +50,7 @@ TEST(FixHalt, ConditionOnAThermoKeywordAndEveryOperator) {
 
 TEST(FixHalt, ErrorHardStopsTheDeckWithAnError) {
     ProtocolDeck d;
-    one_disc(d);
+    d.one_disc(1e-5);
     d.run("variable s equal step");
     d.run("fix stop all halt 5 v_s > 12 error hard");
     const std::string e = d.error("run 100");
@@ -73,7 +61,7 @@ TEST(FixHalt, ErrorHardStopsTheDeckWithAnError) {
 
 TEST(FixHalt, BadInputNamesTheWord) {
     ProtocolDeck d;
-    one_disc(d);
+    d.one_disc(1e-5);
     EXPECT_NE(d.error("fix h all halt 10 v_s => 3").find("'=>'"), std::string::npos);
     EXPECT_NE(d.error("fix h all halt 0 v_s > 3").find("'0'"), std::string::npos);
     EXPECT_NE(d.error("fix h all halt 10 v_s > 3 error sometimes").find("sometimes"),
@@ -90,7 +78,7 @@ std::string screen_of_run(const std::vector<std::string>& lines) {
     {
         ProtocolDeck d;
         d.out.set_screen(path);
-        one_disc(d);
+        d.one_disc(1e-5);
         d.sim().progress.interval_seconds = 0.0;
         d.sim().progress.sample_seconds = 0.0;
         for (const std::string& line : lines) d.run(line);

@@ -14,18 +14,6 @@
 namespace granula::test {
 namespace {
 
-void one_disc(ProtocolDeck& d) {
-    d.run("units si");
-    d.run("dimension 2");
-    d.run("region box block 0 1 0 1");
-    d.run("create_box box");
-    d.run("create_grains single 0.5 0.5 shape disc size 0.05 density 2000");
-    d.run("pair_style clump");
-    d.run("pair_coeff * * kn 1e6 mu 0.5 damping 0.1");
-    d.run("timestep 1e-3");
-    d.run("fix move all verlet");
-}
-
 /// The rows (step, values...) of a fix ave/time file.
 std::vector<std::vector<double>> rows(const std::string& path) {
     std::ifstream f(path);
@@ -42,7 +30,7 @@ std::vector<std::vector<double>> rows(const std::string& path) {
 
 TEST(RunFunctions, FollowTheRunFromItsFirstStep) {
     ProtocolDeck d;
-    one_disc(d);
+    d.one_disc(1e-3);
     d.run("run 5"); // the next run starts at step 5: the functions count from there
     d.run("variable r equal ramp(0,10)");
     d.run("variable v equal vdisplace(1,2)");
